@@ -4,3 +4,10 @@ find_package(benchmark 1.7 REQUIRED)
 add_executable(dynamics_benchmark dynamics_benchmark.cpp)
 target_link_libraries(dynamics_benchmark PRIVATE rotorbeam benchmark::benchmark)
 target_compile_options(dynamics_benchmark PRIVATE -Wall -Wextra -Wpedantic)
+
+# Riccati solves on exported SDRE matrices and the SDRE closed loop (docs/performance.md,
+# "Riccati and SDRE"); also the timing mode of scripts/compare_riccati.sh.
+add_executable(riccati_benchmark riccati_benchmark.cpp)
+target_link_libraries(riccati_benchmark PRIVATE rotorbeam benchmark::benchmark LAPACK::LAPACK)
+target_compile_definitions(riccati_benchmark PRIVATE ROTORBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(riccati_benchmark PRIVATE -Wall -Wextra -Wpedantic)

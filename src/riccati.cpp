@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
@@ -30,6 +31,8 @@ void dtrsyl_(const char* trana, const char* tranb, const int* isgn, const int* m
              const double* a, const int* lda, const double* b, const int* ldb, double* c,
              const int* ldc, double* scale, int* info, std::size_t, std::size_t);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+void sb03my_(const char* trana, const int* n, const double* a, const int* lda, double* c,
+             const int* ldc, double* scale, int* info, std::size_t);
 void dpocon_(const char* uplo, const int* n, const double* a, const int* lda, const double* anorm,
              double* rcond, double* work, int* iwork, int* info, std::size_t);
 void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
@@ -58,11 +61,28 @@ namespace rotorbeam {
 using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
 
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kUnitRoundoff = kEps / 2;  // u = 2⁻⁵³
+
+/// γ_k = k u / (1 − k u) (Higham, Accuracy and Stability, Lemma 3.1).
+double gamma_bound(Index k) {
+  const double ku = static_cast<double>(k) * kUnitRoundoff;
+  return ku / (1 - ku);
+}
+
+/// A power of two within a factor of two of `value` (> 0, finite); 1 otherwise.
+double power_of_two_near(double value) {
+  if (!(value > 0) || !std::isfinite(value)) return 1;
+  int exponent = 0;
+  std::frexp(value, &exponent);
+  return std::ldexp(1.0, exponent - 1);
+}
 
 int fortran_int(Index value) { return static_cast<int>(value); }
 
@@ -88,6 +108,16 @@ void multiply_subtract(Destination& destination, const Lhs& lhs, const Rhs& rhs)
     destination.noalias() -= lhs * rhs;
   } else {
     destination.noalias() -= lhs.lazyProduct(rhs);
+  }
+}
+
+/// The lower triangle of lhs·rhs (a symmetric product: half the work of a full one).
+template <class Lhs, class Rhs>
+void multiply_lower(MatrixXd& destination, const Lhs& lhs, const Rhs& rhs) {
+  if (lhs.size() <= kStackDoubles && rhs.size() <= kStackDoubles) {
+    destination.triangularView<Eigen::Lower>() = lhs * rhs;
+  } else {
+    destination.triangularView<Eigen::Lower>() = lhs.lazyProduct(rhs);
   }
 }
 
@@ -150,6 +180,38 @@ struct CareWorkspace::Buffers {
   int schur_lwork = 0;
   bool schur_is_current = false;  // T, U, wr hold the Schur form of A − G X for the current X
   bool lyapunov_perturbed = false;
+  bool g_formed = false;  // G = F Fᵀ formed (only the direct solve and diagnoses need it)
+
+  // Chord steps: the Schur form of the last stable closed loop factored with vectors.
+  MatrixXd chord_T, chord_U, step_residual;
+  bool chord_valid = false;
+  // Warm start history: the two previous results of this workspace.
+  MatrixXd X_start, X_last, X_last2;
+  int history = 0;
+  // Row structure of A (classify_rows).
+  struct SparseRowEntry {
+    Index row, column;
+    double value;
+  };
+  std::vector<Index> dense_rows;
+  std::vector<SparseRowEntry> sparse_rows;
+  bool rows_structured = false;
+  MatrixXd A_dense, abs_A_dense, X_dense;
+  // Lyapunov certificate.
+  MatrixXd abs_A, abs_X, abs_product, certificate_M;
+  MatrixXd abs_F, XF_bound;  // n×m
+  VectorXd certificate_scale;
+  MatrixXd X_proven_positive;  // the last X proven ≻ 0
+  bool X_proven_positive_valid = false;
+  int lyapunov_refusals = 0;  // updates in a row the Lyapunov test could not decide
+  int lyapunov_pause = 0;     // updates left without trying it
+  int extrapolation_pause = 0;  // updates left without extrapolating the start
+  double chord_contraction_seen = 0;  // residual ratio of the last chord step
+  double certificate_rounding = 0;  // e of the last M test (scaled)
+  const char* certificate_refusal = "";
+
+  // Long double refinement (sized on first use).
+  MatrixXld A_ld, Q_ld, Ft_ld, G_ld, X_ld, AtX_ld, XF_ld, XGX_ld, res_ld;
 
   // Direct solve (sized on first use).
   Index direct_n = -1;
@@ -173,9 +235,26 @@ void CareWorkspace::Buffers::resize(Index num_states, Index num_inputs) {
   F.resize(n, m);
   pocon_work.assign(3 * std::max<Index>(m, 1), 0.0);
   pocon_iwork.assign(std::max<Index>(m, 1), 0);
-  for (MatrixXd* M : {&X, &X_previous, &Delta, &residual, &AtX, &XGX, &Ac, &T, &U, &C, &W}) {
+  for (MatrixXd* M : {&X, &X_previous, &Delta, &residual, &AtX, &XGX, &Ac, &T, &U, &C, &W,
+                      &chord_T, &chord_U, &step_residual, &X_start, &X_last, &X_last2, &abs_A, &abs_X,
+                      &abs_product, &certificate_M, &X_proven_positive}) {
     M->resize(n, n);
   }
+  abs_F.resize(n, m);
+  XF_bound.resize(n, m);
+  for (MatrixXd* M : {&A_dense, &abs_A_dense, &X_dense}) M->resize(n, n);
+  dense_rows.reserve(n);
+  sparse_rows.reserve(n);
+  rows_structured = false;
+  certificate_scale.resize(n);
+  chord_valid = false;
+  chord_contraction_seen = 0;
+  lyapunov_refusals = 0;
+  lyapunov_pause = 0;
+  extrapolation_pause = 0;
+  history = 0;
+  X_proven_positive_valid = false;
+  g_formed = false;
   XF.resize(n, m);
   DF.resize(n, m);
   FtX.resize(m, n);
@@ -230,6 +309,12 @@ CareWorkspace::CareWorkspace(Index num_states, Index num_inputs) : CareWorkspace
 CareWorkspace::~CareWorkspace() = default;
 CareWorkspace::CareWorkspace(CareWorkspace&&) noexcept = default;
 CareWorkspace& CareWorkspace::operator=(CareWorkspace&&) noexcept = default;
+CareWorkspace::CareWorkspace(const CareWorkspace& other)
+    : buffers_(std::make_unique<Buffers>(*other.buffers_)) {}
+CareWorkspace& CareWorkspace::operator=(const CareWorkspace& other) {
+  if (this != &other) *buffers_ = *other.buffers_;
+  return *this;
+}
 void CareWorkspace::resize(Index num_states, Index num_inputs) {
   buffers_->resize(num_states, num_inputs);
 }
@@ -272,6 +357,32 @@ const char* to_string(CareMethod method) {
       return "direct+refined";
     case CareMethod::newton_fallback_direct:
       return "newton-fallback-direct";
+    case CareMethod::chord:
+      return "chord";
+    case CareMethod::extrapolated:
+      return "extrapolated";
+  }
+  return "unknown";
+}
+
+const char* to_string(CareCertificate certificate) {
+  switch (certificate) {
+    case CareCertificate::none:
+      return "none";
+    case CareCertificate::spectral_abscissa:
+      return "spectral-abscissa";
+    case CareCertificate::lyapunov:
+      return "lyapunov";
+  }
+  return "unknown";
+}
+
+const char* to_string(CareWarmMethod method) {
+  switch (method) {
+    case CareWarmMethod::chord:
+      return "chord";
+    case CareWarmMethod::newton_kleinman:
+      return "newton-kleinman";
   }
   return "unknown";
 }
@@ -299,6 +410,10 @@ void CareOptions::validate() const {
   }
   if (max_newton_iterations < 0) fail("'max_newton_iterations' must be >= 0");
   if (max_refinement_steps < 0) fail("'max_refinement_steps' must be >= 0");
+  if (max_chord_steps < 0) fail("'max_chord_steps' must be >= 0");
+  if (!(chord_contraction > 0 && chord_contraction < 1)) {
+    fail("'chord_contraction' must be in (0, 1)");
+  }
   if (!(qz_rcond_threshold >= 0 && qz_rcond_threshold <= 1)) {
     fail("'qz_rcond_threshold' must be in [0, 1]");
   }
@@ -310,6 +425,7 @@ void CareOptions::validate() const {
 namespace {
 
 using Buffers = CareWorkspace::Buffers;
+using SparseRow = Buffers::SparseRowEntry;
 using Clock = std::chrono::steady_clock;
 
 /// The caller's data: B and R, or G.
@@ -351,6 +467,8 @@ void set_failure(CareResult& result, CareStatus status, std::string message) {
   result.message = std::move(message);
 }
 
+void classify_rows(const Problem& p, Buffers& b);
+
 /// Validates the data and prepares Q, G (and R = L Lᵀ, F = B L⁻ᵀ). False: `result` says why.
 bool prepare(const Problem& p, Buffers& b, CareResult& result) {
   Index row = 0;
@@ -377,9 +495,11 @@ bool prepare(const Problem& p, Buffers& b, CareResult& result) {
     }
   }
   b.Q = 0.5 * (p.Q + p.Q.transpose());
+  classify_rows(p, b);
   if (!p.has_b()) {
     b.factored = false;
     b.G = 0.5 * (*p.G + p.G->transpose());
+    b.g_formed = true;
     result.rcond_R = 1;
     return true;
   }
@@ -414,18 +534,86 @@ bool prepare(const Problem& p, Buffers& b, CareResult& result) {
   b.F = *p.B;
   const double one = 1;
   dtrsm_("R", "L", "T", "N", &n, &m, &one, b.L.data(), &m, b.F.data(), &n, 1, 1, 1, 1);
-  multiply(b.G, b.F, b.F.transpose());
   b.factored = true;
+  b.g_formed = false;  // G = F Fᵀ on demand (ensure_g): the warm path never needs it
   return true;
+}
+
+/// Forms G = F Fᵀ when B and R were given and it is not formed yet.
+void ensure_g(Buffers& b) {
+  if (b.factored && !b.g_formed) {
+    multiply(b.G, b.F, b.F.transpose());
+    b.g_formed = true;
+  }
+}
+
+/// Rows of A with at most one nonzero (the kinematic rows q̇ = v of a second-order model: half
+/// of the SDRE matrix) are kept apart, so that AᵀX costs a product of inner dimension
+/// "dense rows" plus a row update per sparse row. Called once per solve (A is fixed in it).
+void classify_rows(const Problem& p, Buffers& b) {
+  const Index n = p.n();
+  b.dense_rows.clear();
+  b.sparse_rows.clear();
+  for (Index k = 0; k < n; ++k) {
+    Index nonzeros = 0;
+    Index column = 0;
+    for (Index j = 0; j < n && nonzeros < 2; ++j) {
+      if (p.A(k, j) != 0) {
+        ++nonzeros;
+        column = j;
+      }
+    }
+    if (nonzeros >= 2) {
+      b.dense_rows.push_back(k);
+    } else if (nonzeros == 1) {
+      b.sparse_rows.push_back({k, column, p.A(k, column)});
+    }  // a zero row contributes nothing
+  }
+  const Index dense = static_cast<Index>(b.dense_rows.size());
+  b.rows_structured = 4 * dense <= 3 * n && n >= 8;
+  if (!b.rows_structured) return;
+  for (Index r = 0; r < dense; ++r) b.A_dense.row(r) = p.A.row(b.dense_rows[r]);
+}
+
+/// out = Aᵀ X, or |A|ᵀ |X| when `absolute`. Any order of the sums: |fl(AᵀX) − AᵀX| ≤ γₙ|A|ᵀ|X|.
+void transpose_a_times(const Problem& p, Buffers& b, const MatrixXd& X, MatrixXd& out,
+                       bool absolute) {
+  if (!b.rows_structured) {
+    if (absolute) {
+      b.abs_A = p.A.cwiseAbs();
+      b.abs_X = X.cwiseAbs();
+      multiply(out, b.abs_A.transpose(), b.abs_X);
+    } else {
+      multiply(out, p.A.transpose(), X);
+    }
+    return;
+  }
+  // The buffers are n×n; the dense rows fill their top (no allocation when the count varies).
+  const Index dense = static_cast<Index>(b.dense_rows.size());
+  auto X_dense = b.X_dense.topRows(dense);
+  if (absolute) {
+    for (Index r = 0; r < dense; ++r) X_dense.row(r) = X.row(b.dense_rows[r]).cwiseAbs();
+    auto abs_A_dense = b.abs_A_dense.topRows(dense);
+    abs_A_dense = b.A_dense.topRows(dense).cwiseAbs();
+    multiply(out, abs_A_dense.transpose(), X_dense);
+    for (const SparseRow& s : b.sparse_rows) {
+      out.row(s.column) += std::abs(s.value) * X.row(s.row).cwiseAbs();
+    }
+  } else {
+    for (Index r = 0; r < dense; ++r) X_dense.row(r) = X.row(b.dense_rows[r]);
+    multiply(out, b.A_dense.topRows(dense).transpose(), X_dense);
+    for (const SparseRow& s : b.sparse_rows) out.row(s.column) += s.value * X.row(s.row);
+  }
 }
 
 /// Relative residual of the symmetric X, in double precision; b.residual, b.AtX, b.XGX hold
 /// the pieces afterwards.
 double residual(const Problem& p, Buffers& b, const MatrixXd& X) {
-  multiply(b.AtX, p.A.transpose(), X);
+  transpose_a_times(p, b, X, b.AtX, false);
   if (b.factored) {
     multiply(b.XF, X, b.F);
-    multiply(b.XGX, b.XF, b.XF.transpose());
+    // X G X = (XF)(XF)ᵀ of rank m: column by column (a GEMM with inner dimension m is slower).
+    for (Index j = 0; j < b.n; ++j) b.XGX.col(j).noalias() = b.XF * b.XF.row(j).transpose();
   } else {
     multiply(b.W, b.G, X);
     multiply(b.XGX, X, b.W);
@@ -436,31 +624,37 @@ double residual(const Problem& p, Buffers& b, const MatrixXd& X) {
   return denominator > 0 ? numerator / denominator : numerator;
 }
 
-/// The same in long double (64-bit significand), with G = B R⁻¹ Bᵀ formed in long double;
-/// b.residual receives the residual rounded to double. Allocates: used in refinement only.
-double residual_extended(const Problem& p, Buffers& b, const MatrixXd& X) {
-  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-  const MatrixXld A = p.A.cast<long double>();
-  const MatrixXld Xl = X.cast<long double>();
-  const MatrixXld Q = p.Q.cast<long double>();
-  const MatrixXld Qs = 0.5L * (Q + Q.transpose());
-  const MatrixXld AtX = A.transpose() * Xl;
-  MatrixXld XGX;
+/// The data in long double for residual_extended (once per refinement; allocates).
+void prepare_extended(const Problem& p, Buffers& b) {
+  b.A_ld = p.A.cast<long double>();
+  b.Q_ld = b.Q.cast<long double>();  // symmetric part
   if (p.has_b()) {
+    // F = B L⁻ᵀ with R = L Lᵀ formed in long double: Fᵀ = L⁻¹ Bᵀ.
     const MatrixXld R = p.R->cast<long double>();
     const Eigen::LLT<MatrixXld> cholesky(0.5L * (R + R.transpose()));
-    const MatrixXld Ft = cholesky.matrixL().solve(p.B->transpose().cast<long double>());
-    const MatrixXld XF = Xl * Ft.transpose();
-    XGX = XF * XF.transpose();
+    b.Ft_ld = cholesky.matrixL().solve(p.B->transpose().cast<long double>());
   } else {
     const MatrixXld G = p.G->cast<long double>();
-    const MatrixXld Gs = 0.5L * (G + G.transpose());
-    XGX = Xl * (Gs * Xl);
+    b.G_ld = 0.5L * (G + G.transpose());
   }
-  const MatrixXld res = AtX + AtX.transpose() - XGX + Qs;
-  b.residual = res.cast<double>();
-  const long double denominator = 2 * AtX.norm() + XGX.norm() + Qs.norm();
-  const long double numerator = res.norm();
+}
+
+/// The relative residual in long double (64-bit significand), with G = B R⁻¹ Bᵀ formed in long
+/// double (prepare_extended first); b.residual receives the residual rounded to double.
+double residual_extended(const Problem& p, Buffers& b, const MatrixXd& X) {
+  b.X_ld = X.cast<long double>();
+  b.AtX_ld.noalias() = b.A_ld.transpose() * b.X_ld;
+  if (p.has_b()) {
+    b.XF_ld.noalias() = b.X_ld * b.Ft_ld.transpose();
+    b.XGX_ld.noalias() = b.XF_ld * b.XF_ld.transpose();
+  } else {
+    b.XF_ld.noalias() = b.G_ld * b.X_ld;
+    b.XGX_ld.noalias() = b.X_ld * b.XF_ld;
+  }
+  b.res_ld = b.AtX_ld + b.AtX_ld.transpose() - b.XGX_ld + b.Q_ld;
+  b.residual = b.res_ld.cast<double>();
+  const long double denominator = 2 * b.AtX_ld.norm() + b.XGX_ld.norm() + b.Q_ld.norm();
+  const long double numerator = b.res_ld.norm();
   return static_cast<double>(denominator > 0 ? numerator / denominator : numerator);
 }
 
@@ -488,29 +682,114 @@ double schur(Buffers& b, bool with_vectors) {
          &info, 1, 1);
   b.schur_is_current = with_vectors && info == 0;
   if (info != 0) return std::numeric_limits<double>::quiet_NaN();
-  return n > 0 ? b.wr.maxCoeff() : -kInf;
+  const double alpha = n > 0 ? b.wr.maxCoeff() : -kInf;
+  if (with_vectors && alpha < 0) {
+    // A stable closed loop: the basis of later chord steps.
+    b.chord_T = b.T;
+    b.chord_U = b.U;
+    b.chord_valid = true;
+  }
+  return alpha;
 }
 
-/// Bartels–Stewart with the Schur form in b.T, b.U: Acᵀ Δ + Δ Ac = −b.residual → b.Delta.
-void lyapunov(Buffers& b) {
+/// Bartels–Stewart with a real Schur form Ac = U T Uᵀ: Acᵀ Δ + Δ Ac = −b.residual → b.Delta.
+/// The triangular equation Tᵀ Y + Y T = −Uᵀ R U is symmetric (SLICOT SB03MY, half the work of
+/// LAPACK dtrsyl on the full square).
+void lyapunov(Buffers& b, const MatrixXd& T, const MatrixXd& U) {
   const int n = fortran_int(b.n);
   const int lda = std::max(1, n);
-  multiply(b.W, b.residual, b.U);
-  multiply(b.C, b.U.transpose(), b.W);  // Uᵀ R U
-  const int isgn = 1;
+  // C = −Uᵀ R U, symmetric: its lower triangle, then mirrored (SB03MY reads both triangles).
+  multiply(b.W, b.residual, U);
+  multiply_lower(b.C, U.transpose(), b.W);
+  for (Index j = 0; j < b.n; ++j) {
+    b.C(j, j) = -b.C(j, j);
+    for (Index i = j + 1; i < b.n; ++i) {
+      b.C(i, j) = -b.C(i, j);
+      b.C(j, i) = b.C(i, j);
+    }
+  }
+  // SLICOT SB03MY: Bartels–Stewart for the symmetric case, with its perturbation of close
+  // eigenvalues (info = 1) and its overflow scale. (A hand-written kernel with closed-form 2×2
+  // blocks was tried and removed: under -march=native (FMA) it lost three digits on the FD
+  // controller's cond ≈ 1e11 closed loops, and it was no faster.)
   double scale = 1;
   int info = 0;
-  // Tᵀ Y + Y T = scale · C.
-  dtrsyl_("T", "N", &isgn, &n, &n, b.T.data(), &lda, b.T.data(), &lda, b.C.data(), &lda, &scale,
-          &info, 1, 1);
+  sb03my_("N", &n, T.data(), &lda, b.C.data(), &lda, &scale, &info, 1);  // TᵀY + YT = scale·C
   b.lyapunov_perturbed = info == 1;
-  b.C *= -1 / scale;
-  multiply(b.W, b.C, b.U.transpose());
-  multiply(b.Delta, b.U, b.W);
-  symmetrize(b.Delta);
+  if (scale != 1) b.C *= 1 / scale;
+  // Δ = U Y Uᵀ, symmetric: the lower triangle, mirrored.
+  multiply(b.W, U, b.C);
+  multiply_lower(b.Delta, b.W, U.transpose());
+  for (Index j = 0; j < b.n; ++j) {
+    for (Index i = j + 1; i < b.n; ++i) b.Delta(j, i) = b.Delta(i, j);
+  }
 }
 
+/// With the Schur form of the current closed loop (b.T, b.U).
+void lyapunov(Buffers& b) { lyapunov(b, b.T, b.U); }
+
 /// Benner–Byers exact line search: t ∈ [0, 2] minimizing ‖(1 − t) R − t² Δ G Δ‖_F.
+/// argmin over t ∈ [0, 2] of c₀ + c₁t + c₂t² + c₃t³ + c₄t⁴ (a coarse grid, then Newton on f').
+double minimize_quartic(double c0, double c1, double c2, double c3, double c4) {
+  auto f = [&](double t) { return c0 + t * (c1 + t * (c2 + t * (c3 + t * c4))); };
+  auto df = [&](double t) { return c1 + t * (2 * c2 + t * (3 * c3 + t * 4 * c4)); };
+  auto ddf = [&](double t) { return 2 * c2 + t * (6 * c3 + t * 12 * c4); };
+  double best_t = 1;
+  double best_f = f(1);
+  for (int i = 1; i <= 200; ++i) {
+    const double t = 0.01 * i;
+    const double value = f(t);
+    if (value < best_f) {
+      best_f = value;
+      best_t = t;
+    }
+  }
+  double t = best_t;
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    const double curvature = ddf(t);
+    if (!(curvature > 0)) break;
+    t = std::clamp(t - df(t) / curvature, 0.0, 2.0);
+  }
+  if (f(t) < best_f) best_t = t;
+  return best_t;
+}
+
+/// Exact line search for a chord step X₁ = X₀ + Δ (B, R given): with R₀ = R(X₀) in
+/// b.step_residual, R₁ = R(X₁) in b.residual and W = Δ G Δ,
+///     R(X₀ + tΔ) = (1 − t) R₀ + t (R₁ + W) − t² W
+/// exactly (R is quadratic; the chord Δ solves only a nearby Newton equation, so the middle
+/// term is measured, not assumed). Returns the t ∈ [0, 2] minimizing its Frobenius norm and
+/// the ratio of that norm to ‖R₁‖ (b.W receives W).
+double chord_line_search(Buffers& b, double& gain) {
+  multiply(b.DF, b.Delta, b.F);
+  for (Index j = 0; j < b.n; ++j) b.W.col(j).noalias() = b.DF * b.DF.row(j).transpose();
+  double aa = 0, ad = 0, dd = 0, aw = 0, dw = 0, ww = 0;
+  for (Index j = 0; j < b.n; ++j) {
+    for (Index i = 0; i < b.n; ++i) {
+      const double a = b.step_residual(i, j);
+      const double w = b.W(i, j);
+      const double d = b.residual(i, j) + w - a;
+      aa += a * a;
+      ad += a * d;
+      dd += d * d;
+      aw += a * w;
+      dw += d * w;
+      ww += w * w;
+    }
+  }
+  // ‖a + t d − t² w‖² = aa + 2 ad t + (dd − 2 aw) t² − 2 dw t³ + ww t⁴.
+  const double c0 = aa, c1 = 2 * ad, c2 = dd - 2 * aw, c3 = -2 * dw, c4 = ww;
+  if (!std::isfinite(c0 + c1 + c2 + c3 + c4)) {
+    gain = 1;
+    return 1;
+  }
+  const double t = minimize_quartic(c0, c1, c2, c3, c4);
+  const double at_one = c0 + c1 + c2 + c3 + c4;
+  const double at_t = c0 + t * (c1 + t * (c2 + t * (c3 + t * c4)));
+  gain = at_one > 0 ? std::sqrt(std::max(at_t, 0.0) / at_one) : 1;
+  return t;
+}
+
 double line_search(Buffers& b) {
   // V = Δ G Δ into b.W.
   if (b.factored) {
@@ -552,6 +831,126 @@ double line_search(Buffers& b) {
   return best_t > 0 ? best_t : 1;
 }
 
+// --- Lyapunov stability certificate (riccati.hpp) -------------------------------------------
+
+/// Proves S_exact ≻ 0 for a symmetric S_exact ⪰ S − e·I: the floating-point Cholesky
+/// factorization of S − c·I, c = e + γₙ₊₁/(1 − γₙ₊₁)·tr(S) + u·max Sᵢᵢ (rounding of the shift),
+/// runs to completion (Rump 2006; Higham Thm 10.3: R̂ᵀR̂ = S − cI + ΔS, ‖ΔS‖₂ ≤ γₙ₊₁‖R̂‖²_F
+/// ≤ γₙ₊₁/(1 − γₙ₊₁)·tr(S − cI)). S (lower triangle and diagonal) is overwritten.
+bool proves_positive_definite(MatrixXd& S, double e) {
+  const Index n = S.rows();
+  if (n == 0) return true;
+  for (Index j = 0; j < n; ++j) {  // the lower triangle is the matrix
+    for (Index i = j; i < n; ++i) {
+      if (!std::isfinite(S(i, j))) return false;
+    }
+  }
+  double trace = 0;
+  double largest = 0;
+  for (Index i = 0; i < n; ++i) {
+    const double d = S(i, i);
+    if (!(d > 0) || !std::isfinite(d)) return false;
+    trace += d;
+    largest = std::max(largest, d);
+  }
+  const double g = gamma_bound(n + 1);
+  // The sum above and this expression round too: 1 + 16u covers them.
+  const double shift = (e + g / (1 - g) * trace + 2 * kUnitRoundoff * largest) * (1 + 16 * kEps);
+  if (!std::isfinite(shift)) return false;
+  for (Index i = 0; i < n; ++i) S(i, i) -= shift;
+  // Eigen's blocked in-place LLᵀ (no allocation): any ordering of the inner products obeys the
+  // bound of Theorem 10.3; a non-positive pivot stops it.
+  // (Its test `pivot <= 0` lets a NaN through: the factor's diagonal is checked as well.)
+  Eigen::LLT<Eigen::Ref<MatrixXd>, Eigen::Lower> cholesky(S);
+  if (cholesky.info() != Eigen::Success) return false;
+  for (Index i = 0; i < n; ++i) {
+    if (!(S(i, i) > 0) || !std::isfinite(S(i, i))) return false;
+  }
+  return true;
+}
+
+/// X ≻ 0 proven (scaled by diag(X)^{-1/2}, powers of two). Uses b.certificate_M as scratch.
+bool proves_x_positive(Buffers& b, const MatrixXd& X) {
+  const Index n = b.n;
+  for (Index i = 0; i < n; ++i) {
+    if (!(X(i, i) > 0)) return false;
+    b.certificate_scale(i) = power_of_two_near(1 / std::sqrt(X(i, i)));
+  }
+  const VectorXd& d = b.certificate_scale;
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = j; i < n; ++i) b.certificate_M(i, j) = d(i) * X(i, j) * d(j);
+  }
+  return proves_positive_definite(b.certificate_M, 0);
+}
+
+/// The Lyapunov certificate for Ac = A − F Fᵀ X (B and R given), with b.AtX = fl(AᵀX),
+/// b.XF = fl(X F) and b.XGX = fl(XF (XF)ᵀ) left by residual(p, b, X). False: not proven
+/// (b.certificate_refusal says which half).
+bool certify_lyapunov(const Problem& p, Buffers& b, const MatrixXd& X) {
+  b.certificate_refusal = "";
+  b.certificate_rounding = kNaN;
+  if (!b.factored) {
+    b.certificate_refusal = "the Lyapunov certificate needs B and R";
+    return false;
+  }
+  const Index n = b.n;
+  const Index m = b.m;
+  // Entrywise rounding bound E of M̂ = fl(−(S + Sᵀ) + 2 P), S = AᵀX, P = (XF)(XF)ᵀ:
+  //   |Ŝ − S| ≤ γₙ |A|ᵀ|X|;  with h = |X||F|: |P̂ − P| ≤ 4γₙ₊ₘ h hᵀ;
+  //   the assembly: γ₂ (|Ŝᵢⱼ| + |Ŝⱼᵢ| + 2|P̂ᵢⱼ|).
+  transpose_a_times(p, b, X, b.abs_product, true);
+  b.abs_X = X.cwiseAbs();
+  b.abs_F = b.F.cwiseAbs();
+  multiply(b.XF_bound, b.abs_X, b.abs_F);
+  const double gn = gamma_bound(n);
+  const double gnm = 8 * gamma_bound(n + m);
+  const double g2 = gamma_bound(4);  // three roundings: the mean of P̂ᵢⱼ, P̂ⱼᵢ and two sums
+  // Scaling: diag(Q)^{-1/2} (M = Q + X G X − R(X) is about Q in the weak directions), or
+  // diag(M̂)^{-1/2} where Qᵢᵢ ≤ 0.
+  VectorXd& d = b.certificate_scale;
+  for (Index i = 0; i < n; ++i) {
+    const double m_ii = -2 * b.AtX(i, i) + 2 * b.XGX(i, i);
+    const double q_ii = b.Q(i, i);
+    d(i) = power_of_two_near(1 / std::sqrt(q_ii > 0 ? q_ii : std::abs(m_ii)));
+  }
+  double e_squared = 0;
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = j; i < n; ++i) {
+      const double s_ij = b.AtX(i, j);
+      const double s_ji = b.AtX(j, i);
+      const double p_ij = i == j ? b.XGX(i, i) : 0.5 * (b.XGX(i, j) + b.XGX(j, i));
+      const double m_ij = -(s_ij + s_ji) + 2 * p_ij;
+      double hh = 0;
+      for (Index k = 0; k < m; ++k) hh += b.XF_bound(i, k) * b.XF_bound(j, k);
+      const double bound =
+          gn * (b.abs_product(i, j) + b.abs_product(j, i)) + gnm * hh +
+          g2 * (std::abs(s_ij) + std::abs(s_ji) + 2 * std::abs(p_ij));
+      const double scale = d(i) * d(j);
+      b.certificate_M(i, j) = scale * m_ij;
+      const double scaled_bound = scale * bound;
+      e_squared += (i == j ? 1 : 2) * scaled_bound * scaled_bound;
+    }
+  }
+  // ‖D E D‖₂ ≤ ‖D E D‖_F; the sums above round by a few u (covered by the 1.01).
+  const double e = 1.01 * std::sqrt(e_squared);
+  b.certificate_rounding = e;
+  if (!std::isfinite(e) || !proves_positive_definite(b.certificate_M, e)) {
+    b.certificate_refusal = "−(Acᵀ X + X Ac) is not proven positive definite";
+    return false;
+  }
+  // X ≻ 0: once per X (a reused start was proven at the previous call).
+  const bool known = b.X_proven_positive_valid && b.X_proven_positive == X;
+  if (!known) {
+    if (!proves_x_positive(b, X)) {
+      b.certificate_refusal = "X is not proven positive definite";
+      return false;
+    }
+    b.X_proven_positive = X;
+    b.X_proven_positive_valid = true;
+  }
+  return true;
+}
+
 // --- Diagnosis of a failure -------------------------------------------------------------------
 
 /// Smallest singular value of [A − λI, B] over the eigenvalues λ of A with Re λ ≥ −δ,
@@ -583,7 +982,8 @@ double pbh_margin(const Problem& p, const Buffers& b, std::complex<double>& wors
 }
 
 /// min |Re λ(H)| / ‖H‖ for H = [A −G; −Q −Aᵀ], computed from the data (failure path).
-double hamiltonian_gap_of(const Problem& p, const Buffers& b) {
+double hamiltonian_gap_of(const Problem& p, Buffers& b) {
+  ensure_g(b);
   const Index n = p.n();
   MatrixXd H(2 * n, 2 * n);
   H << p.A, -b.G, -b.Q, -p.A.transpose();
@@ -596,7 +996,7 @@ double hamiltonian_gap_of(const Problem& p, const Buffers& b) {
 
 /// Why there is no (acceptable) stabilizing solution: stabilizability first, then the
 /// imaginary axis, else `fallback_status` with `what`.
-void diagnose(const Problem& p, const Buffers& b, const CareOptions& options, CareResult& result,
+void diagnose(const Problem& p, Buffers& b, const CareOptions& options, CareResult& result,
               CareStatus fallback_status, const std::string& what) {
   std::complex<double> mode;
   const double margin = pbh_margin(p, b, mode);
@@ -627,6 +1027,7 @@ void diagnose(const Problem& p, const Buffers& b, const CareOptions& options, Ca
 bool direct_route(const Problem& p, const CareOptions& options, CareDirectRoute route, Buffers& b,
                   CareResult& result) {
   b.resize_direct();
+  ensure_g(b);
   const Index n = p.n();
   const int nn = fortran_int(n);
   const int lda = std::max(1, nn);
@@ -747,15 +1148,17 @@ double refine(const Problem& p, const CareOptions& options, Buffers& b, CareResu
               double& alpha, int& applied_steps) {
   double rel = residual(p, b, b.X);
   result.unrefined_relative_residual = rel;
-  alpha = std::numeric_limits<double>::quiet_NaN();
+  alpha = kNaN;
   applied_steps = 0;
+  // One Schur form, of the direct solution's closed loop: the first step is Newton's, the later
+  // ones are chord steps in that basis (the corrections are tiny, the closed loop hardly moves,
+  // and each step saves a dgees). The residual decides acceptance, as for Newton steps.
+  closed_loop(p, b, b.X);
+  alpha = schur(b, true);
+  if (!(alpha < 0)) return rel;  // not stabilizing: the caller diagnoses
+  bool schur_for_x = true;  // b.T/b.U/b.wr belong to the current X
   bool need_extended = false;
-  bool schur_for_x = false;  // b.T/b.U/b.wr belong to the current X
   for (int step = 0; step < options.max_refinement_steps; ++step) {
-    closed_loop(p, b, b.X);
-    alpha = schur(b, true);
-    schur_for_x = true;
-    if (!(alpha < 0)) return rel;  // not stabilizing: the caller diagnoses
     lyapunov(b);
     ++result.iterations;
     const double correction = b.Delta.norm() / std::max(b.X.norm(), kEps);
@@ -780,16 +1183,11 @@ double refine(const Problem& p, const CareOptions& options, Buffers& b, CareResu
   // eps / rcond(R): the double residual then measures the equation of a nearby G.
   if (p.has_b() && kEps / result.rcond_R > options.tolerance) need_extended = true;
   if (need_extended && options.extended_precision_refinement && options.max_refinement_steps > 0) {
+    prepare_extended(p, b);
     double rel_extended = residual_extended(p, b, b.X);
     double last_correction = kInf;
     for (int step = 0; step < options.max_refinement_steps; ++step) {
-      if (!schur_for_x) {
-        closed_loop(p, b, b.X);
-        alpha = schur(b, true);
-        schur_for_x = true;
-        if (!(alpha < 0)) break;
-      }
-      lyapunov(b);
+      lyapunov(b);  // still in the first Schur basis
       ++result.iterations;
       const double correction = b.Delta.norm() / std::max(b.X.norm(), kEps);
       b.X_previous = b.X;
@@ -811,30 +1209,37 @@ double refine(const Problem& p, const CareOptions& options, Buffers& b, CareResu
   }
   if (!schur_for_x) {
     closed_loop(p, b, b.X);
-    alpha = schur(b, false);
+    alpha = schur(b, true);  // the certificate; with vectors: the basis of later chord steps
   }
   return rel;
 }
 
-/// Status, message, X, K, figures for the final b.X.
+/// Status, message, X, K, figures for the final b.X. `certificate` says how stability was
+/// shown: by `alpha`, the spectral abscissa of A − G X, or by Lyapunov (then alpha is NaN).
 void finish(const Problem& p, const CareOptions& options, Buffers& b, CareResult& result,
-            double rel, double alpha) {
+            double rel, double alpha,
+            CareCertificate certificate = CareCertificate::spectral_abscissa) {
   result.relative_residual = rel;
   result.closed_loop_spectral_abscissa = alpha;
+  result.certificate = CareCertificate::none;
   result.X = b.X;
+  const int history = b.history;
+  b.history = 0;  // until this is known to be a success
   if (!b.X.allFinite()) {
     diagnose(p, b, options, result, CareStatus::ill_conditioned, "the solution is not finite");
     return;
   }
-  if (std::isnan(alpha)) {
-    set_failure(result, CareStatus::failed,
-                "the QR algorithm failed on the closed loop A − G X (LAPACK dgees)");
-    return;
-  }
-  if (!(alpha < 0)) {
-    diagnose(p, b, options, result, CareStatus::ill_conditioned,
-             format("the computed X is not stabilizing (max Re λ(A − G X) = %.3g)", alpha));
-    return;
+  if (certificate == CareCertificate::spectral_abscissa) {
+    if (std::isnan(alpha)) {
+      set_failure(result, CareStatus::failed,
+                  "the QR algorithm failed on the closed loop A − G X (LAPACK dgees)");
+      return;
+    }
+    if (!(alpha < 0)) {
+      diagnose(p, b, options, result, CareStatus::ill_conditioned,
+               format("the computed X is not stabilizing (max Re λ(A − G X) = %.3g)", alpha));
+      return;
+    }
   }
   if (!(rel <= options.acceptable_residual)) {
     set_failure(result, CareStatus::ill_conditioned,
@@ -843,6 +1248,11 @@ void finish(const Problem& p, const CareOptions& options, Buffers& b, CareResult
     return;
   }
   result.status = CareStatus::success;
+  result.certificate = certificate;
+  // The history of warm starts (extrapolate_start).
+  b.X_last2.swap(b.X_last);
+  b.X_last = b.X;
+  b.history = std::min(history + 1, 2);
   if (p.has_b()) {
     // K = R⁻¹ Bᵀ X = L⁻ᵀ (Fᵀ X).
     const int m = fortran_int(p.m());
@@ -918,6 +1328,8 @@ void reset(CareResult& result) {
   result.rcond_U11 = std::numeric_limits<double>::quiet_NaN();
   result.hamiltonian_gap = std::numeric_limits<double>::quiet_NaN();
   result.residual_in_extended_precision = false;
+  result.certificate = CareCertificate::none;
+  result.chord_steps = 0;
 }
 
 double seconds_since(Clock::time_point start) {
@@ -945,20 +1357,30 @@ enum class NewtonExit {
   schur_failed
 };
 
-/// Newton–Kleinman from b.X (symmetric); see riccati.hpp.
+/// Newton–Kleinman from b.X (symmetric); see riccati.hpp. On convergence `certificate` says
+/// how the result was shown stabilizing (Lyapunov first when allowed, else the Schur form).
 NewtonExit newton_kleinman(const Problem& p, const CareOptions& options, Buffers& b,
-                           CareResult& result, double& rel, double& alpha, int& steps) {
+                           CareResult& result, double& rel, double& alpha, int& steps,
+                           CareCertificate& certificate) {
   rel = residual(p, b, b.X);
   steps = 0;
+  certificate = CareCertificate::spectral_abscissa;
   if (!b.X.allFinite()) return NewtonExit::start_not_finite;
   int stalls = 0;
   double last_correction = kInf;
   bool partial_step = false;  // the last step used a line-search t ≠ 1
+  // The Schur form of the converged closed loop is kept (with vectors) as the chord basis.
+  const bool keep_basis = options.warm_method == CareWarmMethod::chord;
   for (;;) {
     if (!std::isfinite(rel)) return NewtonExit::lost_stability;
-    closed_loop(p, b, b.X);
     const bool converged = rel <= options.tolerance && (steps > 0 || options.reuse_start);
-    alpha = schur(b, !converged);
+    if (converged && options.lyapunov_certificate && certify_lyapunov(p, b, b.X)) {
+      alpha = kNaN;
+      certificate = CareCertificate::lyapunov;
+      return NewtonExit::converged;
+    }
+    closed_loop(p, b, b.X);
+    alpha = schur(b, !converged || keep_basis);
     if (std::isnan(alpha)) return NewtonExit::schur_failed;
     if (!(alpha < 0)) {
       if (partial_step) {
@@ -1011,16 +1433,183 @@ std::string newton_exit_reason(NewtonExit exit, double rel, double alpha, int st
   return {};
 }
 
+enum class ChordExit { finished, use_newton };
+
+/// A chord step that shrinks the residual by less than 1/this is a sign of an aged basis.
+constexpr double kRefreshContraction = 0.1;
+
+/// The warm update by chord steps (riccati.hpp) from X0 = b.X, saved in b.X_start. `finished`:
+/// `result` is complete (a certified success). `use_newton`: no usable basis, the steps stalled,
+/// or the result could not be certified; the caller restarts from X0 with Newton–Kleinman.
+ChordExit chord_update(const Problem& p, const CareOptions& options, Buffers& b,
+                       CareResult& result) {
+  b.X_start = b.X;
+  if (!b.X.allFinite()) return ChordExit::use_newton;
+  // Start: the linear extrapolation of the two previous results when X0 is the last one.
+  bool extrapolated = false;
+  if (b.extrapolation_pause > 0) {
+    --b.extrapolation_pause;
+  } else if (options.extrapolate_start && b.history >= 2 && b.X == b.X_last) {
+    b.X = 2 * b.X_last - b.X_last2;
+    extrapolated = true;
+  }
+  double rel = residual(p, b, b.X);
+  if (extrapolated && !(rel <= 100 * options.tolerance)) {
+    // Far from acceptable: the trajectory turned; keep the better of the two starts.
+    const double rel_start = residual(p, b, b.X_start);
+    if (!(rel <= rel_start)) {
+      b.X = b.X_start;
+      rel = rel_start;
+      extrapolated = false;
+    } else {
+      rel = residual(p, b, b.X);  // b.AtX, b.XF, b.XGX and b.residual of the chosen start
+    }
+  }
+  // The Lyapunov certificate pauses for 16 updates after 3 updates in a row it could not
+  // decide (e.g. FD N = 41, where the rounding bound of M alone exceeds its margin).
+  const bool try_lyapunov = options.lyapunov_certificate && b.factored && b.lyapunov_pause == 0;
+  if (b.lyapunov_pause > 0) --b.lyapunov_pause;
+  int steps = 0;
+  int frozen_steps = 0;       // steps whose basis was not computed at their own iterate
+  bool fresh_basis = false;   // the basis is the Schur form of the current X's closed loop
+  double rel_before = kInf;  // before the last chord step
+  const auto method = [&] {
+    return frozen_steps > 0 ? CareMethod::chord
+           : steps > 0      ? CareMethod::newton  // every step with its own Schur form
+           : extrapolated   ? CareMethod::extrapolated
+                            : CareMethod::reused;
+  };
+  // When the first step from an extrapolated start does not contract, the start was the
+  // problem, not the basis: its small residual hid a large error in X (in the ill-conditioned
+  // directions: ‖R(X + Δ)‖ ≈ ‖Δ G Δ‖). Start again from X0 and pause the extrapolation.
+  const auto abandon_extrapolation = [&] {
+    b.X = b.X_start;
+    rel = residual(p, b, b.X);
+    extrapolated = false;
+    rel_before = kInf;
+    steps = 0;
+    frozen_steps = 0;
+    b.extrapolation_pause = 16;
+  };
+  const auto chord_step = [&] {
+    lyapunov(b, b.chord_T, b.chord_U);
+    ++result.iterations;
+    if (!fresh_basis) {
+      ++frozen_steps;
+      ++result.chord_steps;
+    }
+    fresh_basis = false;
+    b.step_residual = b.residual;
+    b.X_previous = b.X;
+    b.X += b.Delta;
+    rel_before = rel;
+    rel = residual(p, b, b.X);
+    if (options.exact_line_search && b.factored && !(rel <= 0.25 * rel_before)) {
+      // A disappointing full step: far from the solution (‖ΔGΔ‖ large) or a stale basis.
+      double gain = 1;
+      const double t = chord_line_search(b, gain);
+      if (t != 1 && gain < 0.9) {
+        b.X = b.X_previous + t * b.Delta;
+        rel = residual(p, b, b.X);
+      }
+    }
+    b.chord_contraction_seen = rel / rel_before;
+    ++steps;
+  };
+  // After a refusal the certificate is tried again only on a much more accurate X (it fails
+  // while R(X) is not small against Q), or when no more steps can be taken.
+  double refused_at = kInf;
+  int refreshes = 0;  // Schur forms computed here to renew the basis
+  for (;;) {
+    if (!std::isfinite(rel)) return ChordExit::use_newton;
+    // An extrapolation is a prediction: it is refined by at least one step unless
+    // `accept_extrapolated_start` (then the gain carries its error, within the tolerance).
+    const bool may_return_start =
+        options.reuse_start && (!extrapolated || options.accept_extrapolated_start);
+    const bool converged = rel <= options.tolerance && (steps > 0 || may_return_start);
+    if (!converged) {
+      if (steps >= options.max_chord_steps) return ChordExit::use_newton;
+      const bool stale = rel_before != kInf && !(rel <= options.chord_contraction * rel_before);
+      if (stale && extrapolated && steps == 1) {
+        abandon_extrapolation();
+        continue;
+      }
+      if (!b.chord_valid || stale) {
+        // A new basis at the current X (the next step is then Newton's own), at most twice.
+        if (refreshes >= 2) return ChordExit::use_newton;
+        closed_loop(p, b, b.X);
+        if (!(schur(b, true) < 0)) return ChordExit::use_newton;  // Newton–Kleinman decides
+        ++refreshes;
+        fresh_basis = true;
+        rel_before = kInf;
+      }
+      chord_step();
+      continue;
+    }
+    if (try_lyapunov) {
+      const bool contracting = rel_before == kInf || rel <= options.chord_contraction * rel_before;
+      const bool can_step = b.chord_valid && contracting && steps < options.max_chord_steps;
+      if (rel <= 0.1 * refused_at || (!can_step && rel < refused_at)) {
+        if (certify_lyapunov(p, b, b.X)) {
+          b.lyapunov_refusals = 0;
+          result.method = method();
+          finish(p, options, b, result, rel, kNaN, CareCertificate::lyapunov);
+          if (b.chord_contraction_seen > kRefreshContraction) {
+            // The basis has aged (a step gained less than a factor 1/kRefreshContraction):
+            // renew it at this solution for the next updates (one dgees now saves steps later).
+            closed_loop(p, b, b.X);
+            if (schur(b, true) < 0) b.chord_contraction_seen = 0;
+          }
+          return ChordExit::finished;
+        }
+        refused_at = rel;
+      }
+      // M = Q + X G X − R(X): a more accurate X may pass. Another step while they contract.
+      if (can_step) {
+        chord_step();
+        if (!(rel <= rel_before)) {
+          if (extrapolated && steps == 1) {
+            abandon_extrapolation();
+          } else {  // no gain at the rounding floor: back to the better X, no more steps
+            b.X = b.X_previous;
+            rel = residual(p, b, b.X);
+            rel_before = 0;
+          }
+        }
+        continue;
+      }
+      if (++b.lyapunov_refusals >= 3) {
+        b.lyapunov_refusals = 0;
+        b.lyapunov_pause = 16;
+      }
+    }
+    // The Schur form decides; with vectors (the next chord basis) when the basis has aged.
+    closed_loop(p, b, b.X);
+    const bool refresh = !b.chord_valid || b.chord_contraction_seen > kRefreshContraction;
+    const double alpha = schur(b, refresh);
+    if (refresh) b.chord_contraction_seen = 0;
+    if (!(alpha < 0)) return ChordExit::use_newton;
+    result.method = method();
+    finish(p, options, b, result, rel, alpha, CareCertificate::spectral_abscissa);
+    return ChordExit::finished;
+  }
+}
+
 /// Newton from b.X; falls back to the direct solve. Timing and reset by the caller.
 void newton_or_fallback(const Problem& p, const CareOptions& options, Buffers& b,
                         CareResult& result) {
+  if (options.warm_method == CareWarmMethod::chord) {
+    if (chord_update(p, options, b, result) == ChordExit::finished) return;
+    b.X = b.X_start;  // Newton–Kleinman from X0 itself
+  }
   double rel = 0;
   double alpha = 0;
   int steps = 0;
-  const NewtonExit exit = newton_kleinman(p, options, b, result, rel, alpha, steps);
+  CareCertificate certificate = CareCertificate::none;
+  const NewtonExit exit = newton_kleinman(p, options, b, result, rel, alpha, steps, certificate);
   if (exit == NewtonExit::converged) {
     result.method = steps == 0 ? CareMethod::reused : CareMethod::newton;
-    finish(p, options, b, result, rel, alpha);
+    finish(p, options, b, result, rel, alpha, certificate);
     return;
   }
   std::string reason = newton_exit_reason(exit, rel, alpha, steps);
@@ -1178,6 +1767,32 @@ double care_relative_residual(const MatrixRef& A, const MatrixRef& B, const Matr
   if (!prepare(p, b, scratch)) return std::numeric_limits<double>::quiet_NaN();
   b.X = X;
   return residual(p, b, b.X);
+}
+
+LyapunovCertificate lyapunov_certificate(const MatrixRef& A, const MatrixRef& B,
+                                         const MatrixRef& R, const MatrixRef& Q,
+                                         const MatrixRef& X) {
+  const Problem p{A, Q, &B, &R, nullptr};
+  check_dimensions("lyapunov_certificate", p);
+  if (X.rows() != p.n() || X.cols() != p.n()) {
+    throw InputError("lyapunov_certificate: X must be n×n like A");
+  }
+  Buffers b;
+  b.resize(p.n(), p.m());
+  LyapunovCertificate out;
+  CareResult scratch;
+  if (!prepare(p, b, scratch)) {
+    out.message = scratch.message;
+    return out;
+  }
+  b.X = X;
+  symmetrize(b.X);
+  residual(p, b, b.X);  // leaves fl(AᵀX), X F and X G X for the certificate
+  out.certified = certify_lyapunov(p, b, b.X);
+  out.rounding_bound = b.certificate_rounding;
+  if (!out.certified) out.message = b.certificate_refusal;
+  out.x_positive_definite = out.certified || proves_x_positive(b, b.X);
+  return out;
 }
 
 double spectral_abscissa(const MatrixRef& M) {

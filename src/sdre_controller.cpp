@@ -199,9 +199,12 @@ void SdreController::update(double time, const Eigen::Ref<const Eigen::VectorXd>
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++solves_;
   solver_seconds_ += seconds;
+  if (riccati_.certificate == CareCertificate::lyapunov) ++lyapunov_certificates_;
   switch (riccati_.method) {
     case CareMethod::reused: ++reused_; warm_seconds_ += seconds; break;
     case CareMethod::newton: ++newton_updates_; warm_seconds_ += seconds; break;
+    case CareMethod::chord: ++chord_updates_; warm_seconds_ += seconds; break;
+    case CareMethod::extrapolated: ++extrapolated_; warm_seconds_ += seconds; break;
     case CareMethod::newton_fallback_direct: ++fallbacks_; ++direct_solves_; break;
     default: ++direct_solves_; direct_seconds_ += seconds; break;
   }
@@ -277,6 +280,7 @@ void SdreController::export_problem(const SdreDesign& d) const {
 }
 
 nlohmann::json SdreController::report() const {
+  const long warm_updates = newton_updates_ + chord_updates_ + extrapolated_ + reused_;
   return {{"model", model_->method_name()},
           {"model_beam_coordinates", model_->num_beam_coordinates()},
           {"controller_states", z_indices_.size()},
@@ -284,12 +288,15 @@ nlohmann::json SdreController::report() const {
           {"riccati_solves", solves_},
           {"direct_solves", direct_solves_},
           {"newton_updates", newton_updates_},
+          {"chord_updates", chord_updates_},
+          {"extrapolated_solutions", extrapolated_},
           {"reused_solutions", reused_},
+          {"lyapunov_certificates", lyapunov_certificates_},
           {"newton_fallbacks", fallbacks_},
           {"worst_relative_residual", worst_residual_},
           {"solver_seconds", solver_seconds_},
           {"mean_direct_seconds", direct_solves_ > 0 ? direct_seconds_ / std::max(1L, direct_solves_ - fallbacks_) : 0.0},
-          {"mean_warm_seconds", (newton_updates_ + reused_) > 0 ? warm_seconds_ / (newton_updates_ + reused_) : 0.0},
+          {"mean_warm_seconds", warm_updates > 0 ? warm_seconds_ / static_cast<double>(warm_updates) : 0.0},
           {"max_abs_torque", max_abs_torque_},
           {"saturated_updates", saturated_updates_}};
 }

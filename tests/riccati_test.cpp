@@ -1,5 +1,7 @@
-// Tests of the CARE solvers (riccati.hpp): closed forms, Newton–Kleinman against the direct
-// solve, failures that must be reported as such, and the allocation-free warm update.
+// Tests of the CARE solvers (riccati.hpp): closed forms, Newton–Kleinman and the chord update
+// against the direct solve, the triangular Lyapunov kernel, the Lyapunov stability certificate
+// (including starts it must refuse), failures that must be reported as such, and the
+// allocation-free warm update.
 
 #include "rotorbeam/riccati.hpp"
 
@@ -14,6 +16,7 @@
 #include <iostream>
 #include <random>
 
+#include "rotorbeam/care_problem.hpp"
 #include "rotorbeam/errors.hpp"
 
 // --- Counting heap allocations (glibc: forward to the __libc_* implementations) ------------
@@ -345,11 +348,15 @@ TEST(RiccatiNewton, ReusesAStartThatAlreadySolves) {
   EXPECT_EQ(again.method, CareMethod::reused);
   EXPECT_EQ(again.iterations, 0);
   EXPECT_EQ(again.X, direct.X);
+  EXPECT_EQ(again.certificate, CareCertificate::lyapunov);  // no Schur form needed
   CareOptions options;
   options.reuse_start = false;
+  // A new workspace has no Schur basis: the step uses the Schur form of X0's closed loop, i.e.
+  // it is a Newton step, and is reported so.
   const CareResult stepped = solve_care_newton(p.A, p.B, p.R, p.Q, direct.X, options);
   EXPECT_EQ(stepped.method, CareMethod::newton);
   EXPECT_GE(stepped.iterations, 1);
+  EXPECT_EQ(stepped.chord_steps, 0);
 }
 
 TEST(RiccatiNewton, FromStabilizingGain) {
@@ -361,7 +368,9 @@ TEST(RiccatiNewton, FromStabilizingGain) {
   K0 << 1, 1;  // poles of s² + s + 1: stable
   const CareResult result = solve_care_newton_from_gain(A, B, R, Q, K0);
   ASSERT_TRUE(result.ok()) << result.message;
-  EXPECT_EQ(result.method, CareMethod::newton);
+  // Kleinman's first step, then steps in the basis of A − B K0 (chord) or new ones (Newton).
+  EXPECT_TRUE(result.method == CareMethod::newton || result.method == CareMethod::chord)
+      << to_string(result.method);
   const double s3 = std::sqrt(3.0);
   EXPECT_NEAR(result.X(0, 0), s3, 1e-14);
   EXPECT_NEAR(result.X(0, 1), 1, 1e-14);
@@ -390,20 +399,64 @@ TEST(RiccatiNewton, WarmUpdateOfTheBeamLikeControllerNeedsNoAllocation) {
     // The next control update: the SDC matrix moved (beam frequencies by 0.1 %).
     MatrixXd A = p.A;
     for (int i = 0; i < modes; ++i) A(3 + 2 * i, 2 + 2 * i) *= 1.001;
-    CareOptions options;
-    options.reuse_start = false;  // at least one Newton step even if X0 were good enough
+    // Both warm methods: chord steps in the direct solve's basis, and Newton–Kleinman.
+    for (const CareWarmMethod method : {CareWarmMethod::chord, CareWarmMethod::newton_kleinman}) {
+      CareWorkspace warm = workspace;  // the state the direct solve left
+      CareResult updated = result;
+      CareOptions options;
+      options.reuse_start = false;  // at least one step even if X0 were good enough
+      options.warm_method = method;
+      allocation_count = 0;
+      counting_allocations = true;
+      solve_care_newton(A, p.B, p.R, p.Q, updated.X, options, warm, updated);
+      counting_allocations = false;
+      ASSERT_TRUE(updated.ok()) << updated.message;
+      if (method == CareWarmMethod::newton_kleinman) {
+        EXPECT_EQ(updated.method, CareMethod::newton);
+      } else {
+        EXPECT_TRUE(updated.method == CareMethod::chord || updated.method == CareMethod::newton)
+            << to_string(updated.method);
+      }
+      EXPECT_GE(updated.iterations, 1);
+      EXPECT_EQ(allocation_count.load(), 0) << "n = " << n << ", " << to_string(method);
+      const MatrixXd G = form_g(p.B, p.R);
+      EXPECT_LE(residual_long_double(A, G, p.Q, updated.X), 1e-12);
+      EXPECT_LT(closed_loop_abscissa(A, G, updated.X), 0);
+    }
+  }
+}
+
+TEST(RiccatiChord, ASequenceOfWarmUpdatesNeedsNoAllocation) {
+#if !ROTORBEAM_COUNT_ALLOCATIONS
+  GTEST_SKIP() << "allocation counting needs glibc and no sanitizer";
+#endif
+  // The SDRE loop: one workspace, the start is always the last result, so from the third
+  // update on the start is extrapolated and refined by chord steps.
+  const Problem p = beam_like_problem(20);
+  const Eigen::Index n = p.A.rows();
+  CareWorkspace workspace(n, 1);
+  CareOptions options;
+  options.tolerance = 1e-10;
+  options.acceptable_residual = 1e-9;
+  CareResult result;
+  solve_care(p.A, p.B, p.R, p.Q, options, workspace, result);
+  ASSERT_TRUE(result.ok()) << result.message;
+  MatrixXd A = p.A;
+  long allocations = 0;
+  int chord_updates = 0;
+  for (int update = 1; update <= 40; ++update) {
+    for (int i = 0; i < 20; ++i) A(3 + 2 * i, 2 + 2 * i) *= 1.0002;  // the beam stiffens
     allocation_count = 0;
-    counting_allocations = true;
+    counting_allocations = update > 3;  // the first updates size the result's message etc.
     solve_care_newton(A, p.B, p.R, p.Q, result.X, options, workspace, result);
     counting_allocations = false;
-    ASSERT_TRUE(result.ok()) << result.message;
-    EXPECT_EQ(result.method, CareMethod::newton);
-    EXPECT_GE(result.iterations, 1);
-    EXPECT_EQ(allocation_count.load(), 0) << "n = " << n;
-    const MatrixXd G = form_g(p.B, p.R);
-    EXPECT_LE(residual_long_double(A, G, p.Q, result.X), 1e-12);
-    EXPECT_LT(closed_loop_abscissa(A, G, result.X), 0);
+    allocations += allocation_count.load();
+    ASSERT_TRUE(result.ok()) << "update " << update << ": " << result.message;
+    EXPECT_LE(result.relative_residual, options.tolerance);
+    chord_updates += result.method == CareMethod::chord;
   }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(chord_updates, 20);
 }
 
 TEST(RiccatiNewton, BeamLikeControllerIsSolvedAndStabilized) {
@@ -416,6 +469,205 @@ TEST(RiccatiNewton, BeamLikeControllerIsSolvedAndStabilized) {
   EXPECT_LT(closed_loop_abscissa(p.A, G, result.X), 0);
   EXPECT_GE(Eigen::SelfAdjointEigenSolver<MatrixXd>(result.X).eigenvalues().minCoeff(),
             -1e-12 * result.X.norm());
+}
+
+// --- Lyapunov stability certificate -------------------------------------------------------------
+
+TEST(RiccatiCertificate, CertifiesTheStabilizingSolution) {
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    const Problem p = random_problem(9, 2, seed);
+    const CareResult direct = solve_care(p.A, p.B, p.R, p.Q);
+    ASSERT_TRUE(direct.ok()) << direct.message;
+    const LyapunovCertificate certificate = lyapunov_certificate(p.A, p.B, p.R, p.Q, direct.X);
+    EXPECT_TRUE(certificate.certified) << certificate.message;
+    EXPECT_TRUE(certificate.x_positive_definite);
+  }
+  // The FD N = 21 controller of a real SDRE update (cond X ≈ 1e11, bench/data): certified.
+  const CareProblem fd21 =
+      read_care_problem(std::string(ROTORBEAM_SOURCE_DIR) + "/bench/data/fd21/riccati_t=0.5.json");
+  const CareResult fd21_direct = solve_care(fd21.A, fd21.B, fd21.R, fd21.Q);
+  ASSERT_TRUE(fd21_direct.ok()) << fd21_direct.message;
+  const LyapunovCertificate fd21_certificate =
+      lyapunov_certificate(fd21.A, fd21.B, fd21.R, fd21.Q, fd21_direct.X);
+  EXPECT_TRUE(fd21_certificate.certified)
+      << fd21_certificate.message << " (rounding bound " << fd21_certificate.rounding_bound << ")";
+  // Where the rounding bound of M alone exceeds its smallest eigenvalue (this synthetic
+  // beam-like problem: bound ≈ 5 in units of the scaled margin), nothing can be proven in
+  // double precision: the certificate must refuse and say why, and not claim a proof.
+  const Problem beam = beam_like_problem(20);
+  const CareResult direct = solve_care(beam.A, beam.B, beam.R, beam.Q);
+  ASSERT_TRUE(direct.ok()) << direct.message;
+  const LyapunovCertificate beam_certificate =
+      lyapunov_certificate(beam.A, beam.B, beam.R, beam.Q, direct.X);
+  if (!beam_certificate.certified) {
+    EXPECT_GT(beam_certificate.rounding_bound, 1) << beam_certificate.message;
+    EXPECT_FALSE(beam_certificate.message.empty());
+  }
+  EXPECT_TRUE(beam_certificate.x_positive_definite);
+}
+
+TEST(RiccatiCertificate, RefusesNonStabilizingMatrices) {
+  const Problem p = random_problem(8, 1, 5);
+  const MatrixXd G = form_g(p.B, p.R);
+  // The anti-stabilizing solution: it solves the equation (residual at rounding level) but
+  // A − G X is anti-stable. X₋ = −Y with Y the stabilizing solution for −A.
+  const CareResult mirrored = solve_care(-p.A, p.B, p.R, p.Q);
+  ASSERT_TRUE(mirrored.ok()) << mirrored.message;
+  const MatrixXd anti = -mirrored.X;
+  ASSERT_LE(care_relative_residual(p.A, p.B, p.R, p.Q, anti), 1e-12);
+  ASSERT_GT(closed_loop_abscissa(p.A, G, anti), 0);
+  const LyapunovCertificate refused = lyapunov_certificate(p.A, p.B, p.R, p.Q, anti);
+  EXPECT_FALSE(refused.certified);
+  EXPECT_FALSE(refused.message.empty());
+  // A positive definite X whose closed loop is unstable (a fraction of the solution for an
+  // unstable A): X ≻ 0 holds, −(Acᵀ X + X Ac) ≻ 0 must not be claimed.
+  const CareResult direct = solve_care(p.A, p.B, p.R, p.Q);
+  ASSERT_TRUE(direct.ok());
+  double fraction = 0.5;
+  while (fraction > 1e-6 && !(closed_loop_abscissa(p.A, G, fraction * direct.X) > 0)) fraction /= 2;
+  ASSERT_GT(closed_loop_abscissa(p.A, G, fraction * direct.X), 0) << "needs an unstable A";
+  const LyapunovCertificate unstable = lyapunov_certificate(p.A, p.B, p.R, p.Q, fraction * direct.X);
+  EXPECT_TRUE(unstable.x_positive_definite);
+  EXPECT_FALSE(unstable.certified);
+  // The warm update must not return either as "reused": the anti-stabilizing start fails the
+  // certificate and the Schur form, and the solver falls back to the direct solve.
+  const CareResult warm = solve_care_newton(p.A, p.B, p.R, p.Q, anti);
+  ASSERT_TRUE(warm.ok()) << warm.message;
+  EXPECT_NE(warm.method, CareMethod::reused);
+  EXPECT_LT(closed_loop_abscissa(p.A, G, warm.X), 0);
+  EXPECT_LE((warm.X - direct.X).norm(), 1e-9 * direct.X.norm());
+}
+
+TEST(RiccatiCertificate, RefusesAStableLoopWithoutALyapunovProof) {
+  // For β < 1/2, X = β X₊ gives M = −(Acᵀ X + X Ac) = β Q − β(1 − 2β) X₊ G X₊: indefinite when
+  // X₊ G X₊ outweighs Q in a direction, although A − G X may still be stable (A stable here).
+  // The certificate must refuse (it proves nothing either way), and the warm update must then
+  // decide by the Schur form or iterate, not claim a Lyapunov proof.
+  Problem p = random_problem(8, 1, 9);
+  p.A -= (p.A.eigenvalues().real().maxCoeff() + 0.5) * MatrixXd::Identity(8, 8);  // stable A
+  const CareResult direct = solve_care(p.A, p.B, p.R, p.Q);
+  ASSERT_TRUE(direct.ok());
+  const MatrixXd G = form_g(p.B, p.R);
+  const MatrixXd X = 0.1 * direct.X;
+  ASSERT_LT(closed_loop_abscissa(p.A, G, X), 0);
+  const MatrixXd Ac = p.A - G * X;
+  const MatrixXd M = -(Ac.transpose() * X + X * Ac);
+  ASSERT_LT(Eigen::SelfAdjointEigenSolver<MatrixXd>(M).eigenvalues()(0), 0)
+      << "the test needs an indefinite M";
+  const LyapunovCertificate certificate = lyapunov_certificate(p.A, p.B, p.R, p.Q, X);
+  EXPECT_FALSE(certificate.certified);
+  EXPECT_TRUE(certificate.x_positive_definite);
+  const CareResult warm = solve_care_newton(p.A, p.B, p.R, p.Q, X);
+  ASSERT_TRUE(warm.ok()) << warm.message;
+  EXPECT_LE((warm.X - direct.X).norm(), 1e-9 * direct.X.norm());
+}
+
+// --- Chord update ----------------------------------------------------------------------------------
+
+TEST(RiccatiChord, WarmUpdatesAgreeWithTheDirectSolve) {
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    const Problem p = random_problem(10, 2, seed);
+    const Problem noise = random_problem(10, 2, seed + 50);
+    CareWorkspace workspace(10, 2);
+    CareResult result;
+    solve_care(p.A, p.B, p.R, p.Q, CareOptions{}, workspace, result);
+    ASSERT_TRUE(result.ok()) << result.message;
+    // A drifting A, as along an SDRE trajectory (relative change ~1e-4 per update, as between
+    // control updates 0.14 ms apart): each update starts from the last result.
+    int chord = 0;
+    for (int update = 1; update <= 12; ++update) {
+      const MatrixXd A = p.A + 1e-4 * update * noise.A;
+      solve_care_newton(A, p.B, p.R, p.Q, result.X, CareOptions{}, workspace, result);
+      ASSERT_TRUE(result.ok()) << result.message;
+      chord += result.method == CareMethod::chord;
+      EXPECT_NE(result.certificate, CareCertificate::none);
+      const CareResult direct = solve_care(A, p.B, p.R, p.Q);
+      ASSERT_TRUE(direct.ok());
+      EXPECT_LE((result.X - direct.X).norm(), 1e-9 * direct.X.norm())
+          << "seed " << seed << ", update " << update << ", " << to_string(result.method);
+      EXPECT_LE((result.K - direct.K).norm(), 1e-9 * direct.K.norm());
+      EXPECT_LE(result.relative_residual, 1e-12);
+      EXPECT_LT(closed_loop_abscissa(A, form_g(p.B, p.R), result.X), 0);
+    }
+    EXPECT_GT(chord, 6) << "the chord path was not taken";
+  }
+}
+
+TEST(RiccatiChord, ExtrapolatedStartIsRefinedUnlessAccepted) {
+  const Problem p = random_problem(6, 1, 21);
+  const Problem noise = random_problem(6, 1, 22);
+  for (const bool accept : {false, true}) {
+    CareOptions options;
+    options.tolerance = 1e-6;  // loose, so that the extrapolation alone would meet it
+    options.acceptable_residual = 1e-5;
+    options.accept_extrapolated_start = accept;
+    CareWorkspace workspace(6, 1);
+    CareResult result;
+    solve_care(p.A, p.B, p.R, p.Q, options, workspace, result);
+    ASSERT_TRUE(result.ok());
+    int extrapolated = 0;
+    for (int update = 1; update <= 6; ++update) {
+      const MatrixXd A = p.A + 1e-6 * update * noise.A;
+      solve_care_newton(A, p.B, p.R, p.Q, result.X, options, workspace, result);
+      ASSERT_TRUE(result.ok()) << result.message;
+      extrapolated += result.method == CareMethod::extrapolated;
+      if (!accept) EXPECT_GE(result.iterations, update >= 3 ? 1 : 0);
+    }
+    if (accept) {
+      EXPECT_GT(extrapolated, 0);
+    } else {
+      EXPECT_EQ(extrapolated, 0);
+    }
+  }
+}
+
+TEST(RiccatiChord, ExportedSdreUpdates) {
+  // Two consecutive control updates of the FD N = 21 controller (bench/data): the warm update
+  // from the previous solution, as the SDRE loop makes it, against a cold direct solve.
+  const std::string directory = std::string(ROTORBEAM_SOURCE_DIR) + "/bench/data/";
+  struct Pair {
+    const char* previous;
+    const char* current;
+  };
+  for (const Pair pair : {Pair{"fd21/riccati_t=0.5.json", "fd21/riccati_t=0.500143.json"},
+                          Pair{"am5/riccati_t=0.5.json", "am5/riccati_t=0.501.json"},
+                          Pair{"fd11/riccati_t=0.25.json", "fd11/riccati_t=0.2505.json"}}) {
+    const CareProblem previous = read_care_problem(directory + pair.previous);
+    const CareProblem current = read_care_problem(directory + pair.current);
+    CareOptions options;  // the SDRE controller's
+    options.tolerance = 1e-10;
+    options.acceptable_residual = 1e-9;
+    CareWorkspace workspace(previous.num_states(), previous.num_inputs());
+    CareResult result;
+    solve_care(previous.A, previous.B, previous.R, previous.Q, options, workspace, result);
+    ASSERT_TRUE(result.ok()) << result.message;
+    solve_care_newton(current.A, current.B, current.R, current.Q, result.X, options, workspace,
+                      result);
+    ASSERT_TRUE(result.ok()) << pair.current << ": " << result.message;
+    const MatrixXd G = form_g(current.B, current.R);
+    EXPECT_LE(residual_long_double(current.A, G, current.Q, result.X), 1e-10) << pair.current;
+    EXPECT_LT(closed_loop_abscissa(current.A, G, result.X), 0) << pair.current;
+    const CareResult direct = solve_care(current.A, current.B, current.R, current.Q, options);
+    ASSERT_TRUE(direct.ok());
+    // cond(X) ≈ 1e11 at N = 21 (MODEL.md §8): solutions that both meet the residual agree to
+    // what that conditioning allows, not to 1e-9.
+    EXPECT_LE((result.X - direct.X).norm(), 1e-6 * direct.X.norm()) << pair.current;
+    EXPECT_LE((result.K - direct.K).norm(), 1e-3 * direct.K.norm()) << pair.current;
+  }
+}
+
+TEST(RiccatiChord, OptionsAndNames) {
+  CareOptions options;
+  options.max_chord_steps = -1;
+  EXPECT_THROW(options.validate(), InputError);
+  options = CareOptions{};
+  options.chord_contraction = 1;
+  EXPECT_THROW(options.validate(), InputError);
+  EXPECT_STREQ(to_string(CareMethod::chord), "chord");
+  EXPECT_STREQ(to_string(CareMethod::extrapolated), "extrapolated");
+  EXPECT_STREQ(to_string(CareCertificate::lyapunov), "lyapunov");
+  EXPECT_STREQ(to_string(CareCertificate::spectral_abscissa), "spectral-abscissa");
+  EXPECT_STREQ(to_string(CareWarmMethod::newton_kleinman), "newton-kleinman");
 }
 
 // --- Informal timing (printed, not asserted) --------------------------------------------------

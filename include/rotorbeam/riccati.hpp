@@ -56,6 +56,44 @@
 // stability certificate of the result. When the start is not stabilizing, or the iteration
 // stalls or loses stability, the solver falls back to the direct solve and says so.
 //
+// Warm update by chord steps (`CareWarmMethod::chord`, the default of `solve_care_newton`), the
+// SDRE hot path. The workspace keeps the real Schur form U T Uᵀ of the last closed loop it
+// factored (a direct solve, a Newton step or a Schur certificate leaves it there). A chord
+// (simplified Newton) step solves the correction equation with that *frozen* T:
+//
+//     Tᵀ Ŷ + Ŷ T = −Uᵀ R(X) U,    Δ = U Ŷ Uᵀ,    X ← X + Δ,
+//
+// (SLICOT SB03MY, Bartels–Stewart for a symmetric right side), i.e. the Newton step of a nearby
+// closed loop: convergence is linear with the rate ‖L₀⁻¹(L − L₀)‖ of the two Lyapunov operators,
+// about 1e-2 per step between SDRE updates 0.14 ms apart. The residual R(X) is always the true
+// one, so the answer is as exact as Newton's; only the path differs. When a step shrinks the
+// residual by less than `chord_contraction`, or after `max_chord_steps`, the basis is stale: the
+// update restarts from X0 with full Newton–Kleinman steps (a new dgees). Before the first step
+// the start may be extrapolated (`extrapolate_start`): when X0 is the workspace's previous
+// result, 2 X0 − X₋₁ (the result before it) is tried first — the SDRE solution moves smoothly,
+// so this start is an order of magnitude closer.
+//
+// Stability certificate of the returned X (`CareResult::certificate`):
+//  - spectral abscissa: max Re λ(A − G X) < 0 from the real Schur form (LAPACK dgees). The
+//    direct solve always ends with it; so does any update that the Lyapunov test cannot decide.
+//  - Lyapunov (`lyapunov_certificate`, B and R given): with Ac = A − F Fᵀ X (F = B L⁻ᵀ,
+//    R = L Lᵀ), X ≻ 0 and M = −(Acᵀ X + X Ac) = −(AᵀX + XA) + 2 X F Fᵀ X ≻ 0 imply that Ac is
+//    Hurwitz (Lyapunov's theorem: zᵀXz decreases along every trajectory). Both are *proven* in
+//    floating point: M is computed with an entrywise bound E on its rounding error
+//    (|fl(AᵀX) − AᵀX| ≤ γₙ |A|ᵀ|X|, Higham, Accuracy and Stability, §3.5), and a matrix S with
+//    S_exact ⪰ S − e·I is proven positive definite when the floating-point Cholesky
+//    factorization of S − c·I, c = e + γₙ₊₁/(1 − γₙ₊₁)·tr(S) + u·max Sᵢᵢ, runs to completion
+//    (Rump 2006, from Higham's Theorem 10.3). Both tests run on diagonally scaled matrices
+//    (powers of two: exact): M by diag(Q)^{-1/2}, X by diag(X)^{-1/2}. The test costs one
+//    product |A|ᵀ|X| and two Cholesky factorizations, against a full dgees. It only succeeds
+//    for an accurate X: M = Q + X G X − R(X), so R(X) must be small against the smallest
+//    eigenvalues of Q (for the FD N = 21 controller, relative residual ≲ 1e-14 where
+//    ‖AᵀX‖ ≈ 1e17 and min Qᵢᵢ = 5000); the chord update therefore keeps iterating below the
+//    tolerance until the certificate succeeds, and falls back to the Schur form otherwise.
+//    The certificate is rigorous for the stored A, F and X (underflow aside); the gain applied,
+//    K = L⁻ᵀ(FᵀX), differs from FᵀX's exact value by rounding only. A refusal is not a proof of
+//    instability (then the Schur form decides).
+//
 // Failure is a status, never a number: a result that is not finite, not stabilizing, or whose
 // residual exceeds `acceptable_residual` has `status != CareStatus::success` and a one-line
 // message (unstabilizable pair, Hamiltonian eigenvalues on or too near the imaginary axis,
@@ -73,10 +111,13 @@
 //     algebraic Riccati equations, IEEE TAC 43 (1998).
 //   P. Benner, Symplectic balancing of Hamiltonian matrices, SIAM J. Sci. Comput. 22 (2001).
 //   R. H. Bartels, G. W. Stewart, Solution of the matrix equation AX + XB = C, CACM 15 (1972).
+//   S. M. Rump, Verification of positive definiteness, BIT Numer. Math. 46 (2006).
+//   N. J. Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., SIAM (2002).
 //
 // Speed: every buffer lives in a `CareWorkspace`, sized once for (n, m). With a workspace and
-// a result object reused from the previous call, a warm Newton–Kleinman update performs no
-// heap allocation (tests/riccati_test.cpp checks this); the direct path allocates.
+// a result object reused from the previous call, a warm update (chord or Newton–Kleinman)
+// performs no heap allocation (tests/riccati_test.cpp checks this); the direct path allocates.
+// Measured costs, against the floor of one dgees plus one dtrsyl: docs/performance.md.
 
 #include <Eigen/Core>
 #include <memory>
@@ -104,6 +145,21 @@ enum class CareMethod {
   direct,                  ///< direct solve, refinement did not improve it
   direct_refined,          ///< direct solve followed by Newton refinement
   newton_fallback_direct,  ///< Newton start unusable (see message), direct solve (refined) instead
+  chord,         ///< chord (simplified Newton) steps with the workspace's frozen Schur basis
+  extrapolated,  ///< 2 X0 − X₋₁ (extrapolated from the two previous results) met the tolerance
+};
+
+/// How a successful X was shown to be stabilizing.
+enum class CareCertificate {
+  none,               ///< not shown (failures)
+  spectral_abscissa,  ///< max Re λ(A − G X) < 0 from the real Schur form (dgees)
+  lyapunov,           ///< X ≻ 0 and −((A − GX)ᵀX + X(A − GX)) ≻ 0, proven in floating point
+};
+
+/// The warm update of `solve_care_newton`.
+enum class CareWarmMethod {
+  chord,            ///< chord steps with the workspace's Schur basis; Newton–Kleinman when stale
+  newton_kleinman,  ///< every step with a new Schur form (Kleinman 1968)
 };
 
 /// The library route of the direct solve.
@@ -116,6 +172,8 @@ enum class CareDirectRoute {
 const char* to_string(CareStatus status);
 const char* to_string(CareMethod method);
 const char* to_string(CareDirectRoute route);
+const char* to_string(CareCertificate certificate);
+const char* to_string(CareWarmMethod method);
 
 /// Settings of a solve. All tolerances are relative and dimensionless.
 struct CareOptions {
@@ -135,6 +193,18 @@ struct CareOptions {
   /// [-] the Hamiltonian is taken to have imaginary-axis eigenvalues when
   /// min |Re λ(H)| ≤ this · ‖H‖ (rounding level: exact imaginary eigenvalues come out so).
   double imaginary_axis_tolerance = 1e-13;
+  /// Warm update (`solve_care_newton`): chord steps, or Newton–Kleinman only.
+  CareWarmMethod warm_method = CareWarmMethod::chord;
+  int max_chord_steps = 4;  ///< [-] chord steps per call before Newton–Kleinman takes over
+  /// [-] a chord step must multiply the residual by at most this, else the basis is stale
+  double chord_contraction = 0.25;
+  bool extrapolate_start = true;  ///< warm update: try 2 X0 − X₋₁ when X0 is the last result
+  /// Return the extrapolated start itself when it meets the tolerance (no step): faster, but
+  /// the gain then carries the extrapolation's error (within the tolerance); by default it is
+  /// refined by at least one chord step. Effect on the trajectory: docs/performance.md.
+  bool accept_extrapolated_start = false;
+  /// Certify the warm result by Lyapunov's theorem (B, R given) before computing a Schur form.
+  bool lyapunov_certificate = true;
 
   /// Throws InputError naming the first setting out of range.
   void validate() const;
@@ -148,10 +218,14 @@ struct CareResult {
   Eigen::MatrixXd K;             ///< m×n gain R⁻¹ Bᵀ X (empty when only G was given)
   double relative_residual = 0;  ///< [-] definition at the top of this file
   double unrefined_relative_residual = 0;       ///< [-] of the direct solve before refinement
-  double closed_loop_spectral_abscissa = 0;     ///< [1/s] max Re λ(A − G X), < 0 on success
+  /// [1/s] max Re λ(A − G X), < 0 on success; NaN when the certificate is Lyapunov's (no
+  /// eigenvalues were computed).
+  double closed_loop_spectral_abscissa = 0;
+  CareCertificate certificate = CareCertificate::none;  ///< how X was shown stabilizing
   CareMethod method = CareMethod::none;         ///< what produced X
   std::optional<CareDirectRoute> direct_route;  ///< the library route, if a direct solve ran
-  int iterations = 0;    ///< Lyapunov solves (Newton and refinement steps, tried or applied)
+  int iterations = 0;    ///< Lyapunov solves (Newton, chord and refinement steps, tried or applied)
+  int chord_steps = 0;   ///< of which chord steps (frozen Schur basis)
   double seconds = 0;    ///< [s] wall-clock time of the call
   double rcond_R = 1;    ///< [-] reciprocal 1-norm condition number of R
   double rcond_U11 = 0;  ///< [-] SB02MD/SB02OD estimate for U₁₁ in X = U₂₁ U₁₁⁻¹
@@ -162,7 +236,10 @@ struct CareResult {
 };
 
 /// Scratch memory of the solvers, sized for one (n, m) and reused; sizing it again for the
-/// same dimensions is free. Not thread-safe: one workspace per thread.
+/// same dimensions is free. It also remembers, for the warm update, the real Schur form of the
+/// last stable closed loop it factored and the last two results (see "Warm update by chord
+/// steps" above); a solve for other dimensions forgets them. Not thread-safe: one workspace per
+/// thread.
 class CareWorkspace {
  public:
   CareWorkspace();
@@ -170,6 +247,10 @@ class CareWorkspace {
   ~CareWorkspace();
   CareWorkspace(CareWorkspace&&) noexcept;
   CareWorkspace& operator=(CareWorkspace&&) noexcept;
+  /// A copy carries the state too (the chord basis and the warm-start history): benchmarks
+  /// replay one update from the same state with it.
+  CareWorkspace(const CareWorkspace& other);
+  CareWorkspace& operator=(const CareWorkspace& other);
 
   /// Sizes the Newton–Kleinman buffers (the direct solve adds its own on first use).
   void resize(Eigen::Index num_states, Eigen::Index num_inputs);
@@ -200,8 +281,10 @@ void solve_care(const MatrixRef& A, const MatrixRef& B, const MatrixRef& R, cons
 // --- Warm-started Newton–Kleinman (SDRE updates) ---------------------------------------------
 
 /// From the start X0 (e.g. the previous control update's X): "reused" when X0 already meets
-/// the tolerance, else Newton–Kleinman; falls back to the direct solve when X0 is not
-/// stabilizing or the iteration stalls (unless `fallback_to_direct` is false).
+/// the tolerance (and is certified), else chord steps (with a workspace that holds a Schur
+/// basis) or Newton–Kleinman; falls back to the direct solve when X0 is not stabilizing or the
+/// iteration stalls (unless `fallback_to_direct` is false). Without a workspace argument the
+/// workspace is new: no basis, no history, so the first step is a Newton–Kleinman step.
 CareResult solve_care_newton(const MatrixRef& A, const MatrixRef& B, const MatrixRef& R,
                              const MatrixRef& Q, const MatrixRef& X0,
                              const CareOptions& options = {});
@@ -228,5 +311,19 @@ double care_relative_residual(const MatrixRef& A, const MatrixRef& B, const Matr
                               const MatrixRef& Q, const MatrixRef& X);
 /// max Re λ(M) [1/s for a system matrix]; LAPACK dgees without vectors.
 double spectral_abscissa(const MatrixRef& M);
+
+/// The Lyapunov stability certificate of the top of this file, for the closed loop
+/// A − B R⁻¹ Bᵀ X of a symmetric X; Q supplies the scaling (diag Q, or diag M where Qᵢᵢ ≤ 0).
+struct LyapunovCertificate {
+  bool certified = false;  ///< X ≻ 0 and M ≻ 0 proven: A − G X is Hurwitz
+  bool x_positive_definite = false;  ///< X ≻ 0 proven
+  /// [-] e / λ-scale: the rounding bound on M against the shift it allowed (diagnostic; > 1
+  /// means rounding alone can hide M's definiteness)
+  double rounding_bound = 0;
+  std::string message;  ///< why it refused, empty when certified
+};
+LyapunovCertificate lyapunov_certificate(const MatrixRef& A, const MatrixRef& B,
+                                         const MatrixRef& R, const MatrixRef& Q,
+                                         const MatrixRef& X);
 
 }  // namespace rotorbeam
