@@ -24,7 +24,6 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 // Bounds that keep a run within what a machine can do; past them the input is surely a typo.
 constexpr int kMaxNodes = 1001;       // FD nodes: the step bound falls as 1/N², memory as N
-constexpr double kMaxSteps = 1e10;    // time.end / time.step
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -497,18 +496,8 @@ void validate(RunConfig& config) {
                      ": must be at most " + std::to_string(kMaxNodes));
   }
   require_one_of("time.integrator", config.time.integrator, {"rk4"});
-  config.time.validate();
+  config.time.validate();  // also end / step ≤ TimeOptions::kMaxSteps and output_interval ≤ end
   const TimeOptions& time = config.time;
-  if (time.step > 0.0 && time.end / time.step > kMaxSteps) {
-    throw InputError("time.end / time.step = " + format_number(time.end) + " s / " + format_number(time.step) +
-                     " s = " + format_number(time.end / time.step) + " steps: more than the " +
-                     format_number(kMaxSteps) + " a run may take; use a longer step (0 = automatic) or a shorter time.end");
-  }
-  if (time.output_interval > time.end) {
-    throw InputError("time.output_interval = " + format_number(time.output_interval) +
-                     " s is longer than time.end = " + format_number(time.end) +
-                     " s; use at most time.end (or 0 for the default of 1 ms)");
-  }
   config.control.validate();
   const InitialConditions& initial = config.initial;
   require_finite("initial.height", initial.height, "m");

@@ -9,25 +9,57 @@
 namespace rotorbeam {
 
 namespace {
-std::string format_seconds(double value) {
+// %g-style (1e-07, 0.0025, 2.1e+11), where std::to_string would print 0.000000 for 1e-7.
+std::string format_number(double value) {
   std::ostringstream out;
   out.precision(6);
-  out << value << " s";
+  out << value;
   return out.str();
+}
+
+std::string format_seconds(double value) { return format_number(value) + " s"; }
+
+// Which parts of a state are not finite, e.g. "non-finite: beam deflection, beam deflection rate".
+std::string non_finite_quantities(const Eigen::VectorXd& state) {
+  std::string names;
+  const auto add_if = [&](bool non_finite, const char* name) {
+    if (non_finite) names += (names.empty() ? "non-finite: " : ", ") + std::string(name);
+  };
+  add_if(!std::isfinite(state[state_index::kHeight]), "h");
+  add_if(!std::isfinite(state[state_index::kClimbRate]), "hdot");
+  add_if(!std::isfinite(state[state_index::kAngle]), "theta");
+  add_if(!std::isfinite(state[state_index::kAngularVelocity]), "thetadot");
+  bool deflection = false, deflection_rate = false;
+  for (Eigen::Index k = state_index::kFirstBeam; k < state.size(); ++k) {
+    const bool bad = !std::isfinite(state[k]);
+    ((k - state_index::kFirstBeam) % 2 == 0 ? deflection : deflection_rate) |= bad;
+  }
+  add_if(deflection, "beam deflection");
+  add_if(deflection_rate, "beam deflection rate");
+  return names;
 }
 }  // namespace
 
 void TimeOptions::validate() const {
   if (!std::isfinite(end) || end <= 0.0) {
-    throw InputError("time.end = " + std::to_string(end) + ": must be a positive duration [s]");
+    throw InputError("time.end = " + format_number(end) + ": must be a positive duration [s]");
   }
   if (!std::isfinite(step) || step < 0.0) {
-    throw InputError("time.step = " + std::to_string(step) +
+    throw InputError("time.step = " + format_number(step) +
                      ": must be positive [s] (or 0 for the automatic step)");
   }
   if (!std::isfinite(output_interval) || output_interval < 0.0) {
-    throw InputError("time.output_interval = " + std::to_string(output_interval) +
+    throw InputError("time.output_interval = " + format_number(output_interval) +
                      ": must be positive [s] (or 0 for the default of 1 ms)");
+  }
+  if (step > 0.0 && !(end / step <= kMaxSteps)) {
+    throw InputError("time.end / time.step = " + format_seconds(end) + " / " + format_seconds(step) + " = " +
+                     format_number(end / step) + " steps: more than the " + format_number(kMaxSteps) +
+                     " a run may take; use a longer step (0 = automatic) or a shorter time.end");
+  }
+  if (output_interval > end) {
+    throw InputError("time.output_interval = " + format_seconds(output_interval) + " is longer than time.end = " +
+                     format_seconds(end) + "; use at most time.end (or 0 for the default of 1 ms)");
   }
 }
 
@@ -52,7 +84,15 @@ ResolvedTiming resolve_timing(const Dynamics& dynamics, const Integrator& integr
                      format_seconds(0.5 * timing.max_stable_step) + ", or 0 for the automatic step");
   }
   // A whole number of steps to the end: keep the step if it divides `end`, else shorten it.
+  // The count is checked first: past kMaxSteps (or NaN) it would also overflow std::lround.
   const double steps_to_end = options.end / step;
+  if (!(steps_to_end <= TimeOptions::kMaxSteps)) {
+    throw InputError("time.end = " + format_seconds(options.end) + " needs " + format_number(steps_to_end) +
+                     " steps of the automatic step " + format_seconds(step) + " (at most half the " +
+                     integrator.name() + " stability bound of this " + dynamics.method_name() +
+                     " beam): more than the " + format_number(TimeOptions::kMaxSteps) +
+                     " a run may take; use a shorter time.end, or check the [beam] values and their units");
+  }
   timing.num_steps = std::abs(steps_to_end - std::round(steps_to_end)) < 1e-6
                          ? std::max(1L, std::lround(steps_to_end))
                          : static_cast<long>(std::ceil(steps_to_end));
@@ -64,7 +104,9 @@ ResolvedTiming resolve_timing(const Dynamics& dynamics, const Integrator& integr
                      " is shorter than the step " + format_seconds(timing.step) +
                      "; use an interval of at least one step");
   }
-  timing.steps_per_output = std::max(1L, std::lround(interval / timing.step));
+  // Rows at 0 and at the end always: an interval past `end` (the 1 ms default) means no other.
+  timing.steps_per_output =
+      std::max(1L, std::lround(std::min(interval / timing.step, static_cast<double>(timing.num_steps))));
   timing.output_interval = timing.steps_per_output * timing.step;
   return timing;
 }
@@ -85,8 +127,20 @@ SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
   Eigen::VectorXd state = initial_state;
   Eigen::VectorXd last_finite_state = initial_state;  // what the summary keeps if a step diverges
   Eigen::VectorXd input = Eigen::VectorXd::Zero(input_index::kCount);
+  Eigen::VectorXd next_input = input;  // a controller that throws leaves `input` as it was
   double next_update = 0.0;
   summary.max_abs_tip_deflection = std::abs(dynamics.deflection(state, length));
+
+  long last_recorded = -1;  // the step of the last row written
+  const auto record = [&](long at_step, const Eigen::VectorXd& x) {
+    recorder.record(at_step * step, x, input);
+    last_recorded = at_step;
+    if (options.progress) options.progress(at_step * step);
+  };
+  // A run that stops early ends its output with a row at the stop, unless it is there already.
+  const auto record_stop = [&](long at_step, const Eigen::VectorXd& x) {
+    if (last_recorded < at_step) record(at_step, x);
+  };
 
   long i = 0;
   for (; i <= summary.timing.num_steps; ++i) {
@@ -94,23 +148,23 @@ SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
     if (i < summary.timing.num_steps &&
         (update_period == 0.0 || time >= next_update - 1e-9 * step)) {
       try {
-        controller.update(time, state, input);
+        controller.update(time, state, next_input);
       } catch (const RunError& error) {
         summary.status = "controller-failed";
         summary.message = "at t = " + format_seconds(time) + ": " + error.what();
+        record_stop(i, state);
         break;
       }
+      input = next_input;
       ++summary.controller_updates;
       next_update += update_period;
     }
-    if (i % summary.timing.steps_per_output == 0 || i == summary.timing.num_steps) {
-      recorder.record(time, state, input);
-      if (options.progress) options.progress(time);
-    }
+    if (i % summary.timing.steps_per_output == 0 || i == summary.timing.num_steps) record(i, state);
     if (i == summary.timing.num_steps) break;
     if (options.stop_requested != nullptr && options.stop_requested->load()) {
       summary.status = "interrupted";
       summary.message = "interrupted at t = " + format_seconds(time);
+      record_stop(i, state);
       break;
     }
 
@@ -120,21 +174,22 @@ SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
     const double next_time = (i + 1) * step;
     if (!state.allFinite()) {
       summary.status = "diverged";
-      summary.message = "the state became non-finite at t = " + format_seconds(next_time) +
-                        " (last finite state written at t = " + format_seconds(time) +
-                        "); a smaller time.step or a different controller setting may help";
+      summary.message = "the state became non-finite at t = " + format_seconds(next_time) + " (" +
+                        non_finite_quantities(state) + "; the last finite state, at t = " +
+                        format_seconds(time) + ", is the last row written); use a smaller time.step, " +
+                        "a gentler control (lower gains, control.torque_limit) or check the inputs";
       state = last_finite_state;
+      record_stop(i, state);
       break;
     }
     const double tip = std::abs(dynamics.deflection(state, length));
     summary.max_abs_tip_deflection = std::max(summary.max_abs_tip_deflection, tip);
     if (tip > deflection_limit) {
       summary.status = "deflection-limit";
-      summary.message = "the tip deflection |v(L)| = " + std::to_string(tip) +
-                        " m passed the limit of " + std::to_string(deflection_limit) +
-                        " m at t = " + format_seconds(next_time);
-      recorder.record(next_time, state, input);
+      summary.message = "the tip deflection |v(L)| = " + format_number(tip) + " m passed the limit of " +
+                        format_number(deflection_limit) + " m at t = " + format_seconds(next_time);
       ++i;
+      record(i, state);
       break;
     }
   }

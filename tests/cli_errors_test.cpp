@@ -263,6 +263,17 @@ TEST_F(CliErrors, EndTimeNotPositive) {
   }
 }
 
+TEST_F(CliErrors, MoreStepsThanARunMayTake) {
+  // A very stiff beam: the automatic step follows the stability bound down to ~1e-149 s
+  // (this once overflowed the step count into a single 1 s step and a "diverged" run).
+  expect_bad_setting(run_example({"beam.youngs_modulus=1e300"}),
+                     {"time.end = 1 s needs", "steps of the automatic step", "1e+10", "[beam]"}, out());
+  expect_bad_setting(run_example({"time.end=1e300"}), {"time.end = 1e+300 s needs", "1e+10"}, out());
+  expect_bad_setting(run_example({"time.end=1e12"}), {"time.end = 1e+12 s needs", "1e+10"}, out());
+  expect_bad_setting(run_example({"time.end=1e300", "time.step=1e-4"}),
+                     {"time.end / time.step", "1e+304 steps", "1e+10"}, out());
+}
+
 TEST_F(CliErrors, OutputIntervalShorterThanTheStep) {
   expect_bad_setting(run_example({"time.step=1e-4", "time.output_interval=1e-5"}),
                      {"time.output_interval", "shorter than the step"}, out());
@@ -327,7 +338,7 @@ TEST_F(CliErrors, UnwritableOutputDirectory) {
 // ---- Failed runs: exit status 1, files intact ----------------------------------------------
 
 /// The message names the time; the rows written up to the failure are readable and end
-/// near the time at which the summary says the run stopped.
+/// at the time at which the summary says the run stopped.
 void expect_failed_run(const CliResult& result, const fs::path& out, const std::string& status,
                        const std::vector<std::string>& fragments) {
   EXPECT_EQ(result.status, 1) << result.error;
@@ -346,16 +357,10 @@ void expect_failed_run(const CliResult& result, const fs::path& out, const std::
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json.tmp"));
   const std::vector<std::vector<double>> rows = read_timeseries(out / "timeseries.csv");
   const double end_time = summary["timing"]["end_time"].get<double>();
-  if (rows.empty()) {
-    // Only a run that failed before its first row (a controller failing at t = 0).
-    EXPECT_EQ(end_time, 0.0) << "rows written before the failure are missing";
-    return;
-  }
+  ASSERT_FALSE(rows.empty()) << "a failed run writes at least the row at its stop";
   EXPECT_EQ(rows.front()[0], 0.0);
-  const double interval = summary["timing"]["output_interval"].get<double>();
-  const double step = summary["timing"]["step"].get<double>();
-  EXPECT_LE(rows.back()[0], end_time + step * 1.0001);
-  EXPECT_GE(rows.back()[0], end_time - interval * 1.0001);
+  // The CSV prints times to 10 digits.
+  EXPECT_NEAR(rows.back()[0], end_time, 1e-9 * std::max(1.0, end_time)) << "the last row is not at the stop";
 }
 
 TEST_F(CliErrors, DeflectionPastTheLimitStopsTheRun) {
@@ -374,7 +379,7 @@ TEST_F(CliErrors, NonFiniteStateStopsTheRun) {
   // The same spin-up with the limit out of the way: centrifugal stiffening drives the beam's
   // highest frequency past the RK4 bound of the step fixed at the start, and the state blows up.
   const CliResult result = run_example({"control.torque=1e6", "limits.tip_deflection=1e300"});
-  expect_failed_run(result, out(), "diverged", {"non-finite"});
+  expect_failed_run(result, out(), "diverged", {"non-finite", "time.step"});
   const nlohmann::json summary = read_summary(out());
   for (const auto& [name, value] : summary["final_state"].items()) {
     EXPECT_TRUE(value.is_number()) << "final_state." << name << " must be the last finite state";

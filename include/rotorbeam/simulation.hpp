@@ -15,11 +15,17 @@
 namespace rotorbeam {
 
 struct TimeOptions {
+  /// Most steps a run may take (end / step): past it the input is surely a typo, and the
+  /// count would overflow std::lround.
+  static constexpr double kMaxSteps = 1e10;
+
   double end = 1.0;              ///< simulated duration [s]
   double step = 0.0;             ///< integration step [s]; 0 = automatic (see resolve_timing)
   double output_interval = 0.0;  ///< time between output rows [s]; 0 = 1 ms (or the step if longer)
   std::string integrator = "rk4";
-  void validate() const;  ///< InputError naming the key
+  /// InputError naming the key: each value in its range, end / step ≤ kMaxSteps for a given
+  /// step, output_interval ≤ end.
+  void validate() const;
 };
 
 /// The step and output interval actually used.
@@ -33,8 +39,9 @@ struct ResolvedTiming {
 
 /// Default step: min(½ · stability bound, 1 ms), shortened to a whole fraction of the output
 /// interval (so output rows fall on its multiples), and so that it divides `end`.
-/// A requested step past the stability bound, or an output interval shorter than the step,
-/// is an InputError whose message gives the bound.
+/// A requested step past the stability bound, an output interval shorter than the step, or
+/// more than TimeOptions::kMaxSteps steps (e.g. the automatic step of a very stiff beam) is an
+/// InputError whose message gives the bound or the count.
 ResolvedTiming resolve_timing(const Dynamics& dynamics, const Integrator& integrator,
                               const TimeOptions& options);
 
