@@ -1,6 +1,7 @@
 #include "rotorbeam/parameters.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "rotorbeam/errors.hpp"
@@ -9,16 +10,24 @@ namespace rotorbeam {
 
 namespace {
 
+// %g-style (1e-07, 2.1e+11), where std::to_string would print 0.000000 for 1e-7.
+std::string format_number(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
 void require_positive(double value, const char* key, const char* unit) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw InputError(std::string(key) + " = " + std::to_string(value) + ": must be a positive " +
+    throw InputError(std::string(key) + " = " + format_number(value) + ": must be a positive " +
                      "number [" + unit + "]");
   }
 }
 
 void require_non_negative(double value, const char* key, const char* unit) {
   if (!std::isfinite(value) || value < 0.0) {
-    throw InputError(std::string(key) + " = " + std::to_string(value) +
+    throw InputError(std::string(key) + " = " + format_number(value) +
                      ": must be zero or positive [" + unit + "]");
   }
 }
@@ -33,7 +42,8 @@ void Parameters::validate() const {
   require_positive(length, "beam.length", "m");
   require_positive(chord, "beam.chord", "m");
   if (!std::isfinite(angle_of_attack) || std::abs(angle_of_attack) >= std::numbers::pi / 2) {
-    throw InputError("beam.alpha_deg: must lie strictly between -90 and 90 degrees");
+    throw InputError("beam.alpha_deg = " + format_number(angle_of_attack * 180.0 / std::numbers::pi) +
+                     ": must lie strictly between -90 and 90 [deg]");
   }
   require_non_negative(hub_radius, "hub.radius", "m");
   require_positive(hub_mass, "hub.mass", "kg");

@@ -256,8 +256,12 @@ TEST(Config, PhysicalRanges) {
     EXPECT_EQ(input_error("", {key + "=0"}), "") << key;
     expect_error("", {key + "=-1"}, {key, "zero or positive"});
   }
-  expect_error("", {"beam.alpha_deg=90"}, {"beam.alpha_deg", "90"});
-  expect_error("", {"beam.alpha_deg=-95"}, {"beam.alpha_deg"});
+  expect_error("", {"beam.alpha_deg=90"}, {"beam.alpha_deg = 90:", "between -90 and 90 [deg]"});
+  expect_error("", {"beam.alpha_deg=-95"}, {"beam.alpha_deg = -95:"});
+  // Small values print as such, not as 0.000000 (std::to_string).
+  expect_error("", {"beam.area=-1e-7"}, {"beam.area = -1e-07:", "[m^2]"});
+  expect_error("", {"hub.radius=-2.5e-9"}, {"hub.radius = -2.5e-09:", "[m]"});
+  expect_error("", {"time.end=-1e-7"}, {"time.end = -1e-07:", "[s]"});
   // In range one by one, out of range together.
   expect_error("", {"beam.youngs_modulus=1e300", "beam.area_moment=1e300"}, {"EI", "out of range"});
   expect_error("", {"beam.density=1e-200", "beam.area=1e-200"}, {"ρA", "out of range"});
