@@ -22,8 +22,6 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-// Bounds that keep a run within what a machine can do; past them the input is surely a typo.
-constexpr int kMaxNodes = 1001;       // FD nodes: the step bound falls as 1/N², memory as N
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -491,9 +489,10 @@ void validate(RunConfig& config) {
   require_one_of("aerodynamics.model", config.discretization.aerodynamics, {"flat-plate"});
   require_one_of("discretization.method", config.discretization.method, {"finite-difference", "assumed-modes"});
   config.discretization.validate();
-  if (config.discretization.nodes > kMaxNodes) {
+  // The FD bound holds for assumed modes too, where `nodes` counts the output stations.
+  if (config.discretization.nodes > FiniteDifferenceBeam::kMaxNodes) {
     throw InputError("discretization.nodes = " + std::to_string(config.discretization.nodes) +
-                     ": must be at most " + std::to_string(kMaxNodes));
+                     ": must be at most " + std::to_string(FiniteDifferenceBeam::kMaxNodes));
   }
   require_one_of("time.integrator", config.time.integrator, {"rk4"});
   config.time.validate();  // also end / step ≤ TimeOptions::kMaxSteps and output_interval ≤ end
@@ -565,10 +564,10 @@ void ControlOptions::validate() const {
                    "must be positive [N·m] (or 0 for no limit)");
   require_finite("control.torque", torque, "N·m");
   require_finite("control.force", force, "N");
-  if (model.nodes != 0 && (model.nodes < FiniteDifferenceBeam::kMinNodes || model.nodes > kMaxNodes)) {
+  constexpr int kMinNodes = FiniteDifferenceBeam::kMinNodes, kMaxNodes = FiniteDifferenceBeam::kMaxNodes;
+  if (model.nodes != 0 && (model.nodes < kMinNodes || model.nodes > kMaxNodes)) {
     throw InputError("control.model.nodes = " + std::to_string(model.nodes) + ": must be between " +
-                     std::to_string(FiniteDifferenceBeam::kMinNodes) + " and " + std::to_string(kMaxNodes) +
-                     " (or 0 for the plant's)");
+                     std::to_string(kMinNodes) + " and " + std::to_string(kMaxNodes) + " (or 0 for the plant's)");
   }
   if (model.modes < 0 || model.modes > AssumedModesBeam::kMaxModes) {
     throw InputError("control.model.modes = " + std::to_string(model.modes) + ": must be between 1 and " +

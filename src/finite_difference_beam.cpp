@@ -18,6 +18,11 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
                      ": the finite-difference beam needs at least " + std::to_string(kMinNodes) +
                      " nodes");
   }
+  if (num_nodes > kMaxNodes) {
+    throw InputError("discretization.nodes = " + std::to_string(num_nodes) +
+                     ": the finite-difference beam takes at most " + std::to_string(kMaxNodes) +
+                     " nodes (its stable step falls as 1/N^2)");
+  }
   const double length = parameters_.length;
   const double rho_a = parameters_.mass_per_length();
   const double ei = parameters_.bending_stiffness();

@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "rotorbeam/discretization.hpp"
 #include "rotorbeam/errors.hpp"
+#include "rotorbeam/finite_difference_beam.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -280,6 +282,18 @@ TEST(Config, DiscretizationLimits) {
   expect_error("", {"discretization.nodes=1002"}, {"discretization.nodes = 1002", "at most 1001"});
   EXPECT_EQ(input_error("", {"discretization.nodes=5"}), "");
   EXPECT_EQ(input_error("", {"discretization.nodes=1001"}), "");
+  expect_error("", {"discretization.method=assumed-modes", "discretization.nodes=1002"},
+               {"discretization.nodes = 1002", "at most 1001"});
+  // The library refuses it too, without the configuration.
+  EXPECT_EQ(FiniteDifferenceBeam::kMaxNodes, 1001);
+  try {
+    make_discretization(Parameters{}, {.method = "finite-difference", .nodes = 1002});
+    ADD_FAILURE() << "make_discretization accepted 1002 finite-difference nodes";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("discretization.nodes = 1002"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("at most 1001"), std::string::npos) << error.what();
+  }
+  EXPECT_NO_THROW(make_discretization(Parameters{}, {.method = "finite-difference", .nodes = 1001}));
   expect_error("", {"discretization.modes=0"}, {"discretization.modes = 0", "between 1 and 40"});
   expect_error("", {"discretization.modes=41"}, {"discretization.modes = 41", "between 1 and 40"});
   EXPECT_EQ(input_error("", {"discretization.modes=40"}), "");

@@ -18,8 +18,11 @@ namespace rotorbeam {
 class FiniteDifferenceBeam final : public HubBeamSystem {
  public:
   static constexpr int kMinNodes = 5;
+  /// Past it the input is surely a typo: the stable step falls as 1/N², the cost of a step
+  /// grows as N.
+  static constexpr int kMaxNodes = 1001;
 
-  /// num_nodes ≥ 5 (InputError otherwise).
+  /// kMinNodes ≤ num_nodes ≤ kMaxNodes (InputError otherwise).
   FiniteDifferenceBeam(const Parameters& parameters,
                        std::shared_ptr<const AerodynamicModel> aerodynamics, int num_nodes);
 
