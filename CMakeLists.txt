@@ -13,6 +13,7 @@ option(ROTORBEAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROTORBEAM_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(ROTORBEAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROTORBEAM_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/RotorbeamArchitecture.cmake)  # ROTORBEAM_ARCH
 
 if(ROTORBEAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -40,6 +41,10 @@ find_library(SLICOT_LIBRARY slicot REQUIRED)
 target_link_libraries(rotorbeam_riccati PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${SLICOT_LIBRARY} ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 target_compile_options(rotorbeam_riccati PRIVATE -Wall -Wextra -Wpedantic)
+if(ROTORBEAM_ARCH_FLAG)
+  # PUBLIC: everything that links the library shares Eigen objects with it (see the file).
+  target_compile_options(rotorbeam_riccati PUBLIC ${ROTORBEAM_ARCH_FLAG})
+endif()
 
 # --- The model library ------------------------------------------------------------------------
 add_library(rotorbeam STATIC

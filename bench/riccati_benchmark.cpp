@@ -39,6 +39,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "rotorbeam/care_problem.hpp"
 #include "rotorbeam/config.hpp"
 #include "rotorbeam/controller.hpp"
@@ -71,11 +73,13 @@ using rotorbeam::CareWorkspace;
 const std::string kSourceDir = ROTORBEAM_SOURCE_DIR;
 
 /// The options of SdreController (src/sdre_controller.cpp): every update's relative residual
-/// at most 1e-10.
+/// at most 1e-10; the cold solve is not refined past that.
 CareOptions controller_options() {
   CareOptions options;
   options.tolerance = 1e-10;
   options.acceptable_residual = 1e-9;
+  options.correction_tolerance = 1e-6;
+  options.refine_converged = false;
   return options;
 }
 
@@ -328,27 +332,25 @@ int solve_mode(const std::string& path, int repeat) {
   }
   std::sort(seconds.begin(), seconds.end());
   auto matrix = [](const MatrixXd& M) {
-    std::string text = "[";
-    char number[40];
+    nlohmann::json rows = nlohmann::json::array();
     for (Eigen::Index i = 0; i < M.rows(); ++i) {
-      text += i > 0 ? ",[" : "[";
-      for (Eigen::Index j = 0; j < M.cols(); ++j) {
-        std::snprintf(number, sizeof number, "%s%.17g", j > 0 ? "," : "", M(i, j));
-        text += number;
-      }
-      text += "]";
+      rows.push_back(std::vector<double>(M.row(i).begin(), M.row(i).end()));
     }
-    return text + "]";
+    return rows;
   };
-  std::printf(
-      "{\"status\": \"%s\", \"method\": \"%s\", \"certificate\": \"%s\", \"n\": %td, "
-      "\"seconds_best\": %.9g, \"seconds_median\": %.9g, \"repeat\": %d, "
-      "\"relative_residual\": %.6g, \"message\": \"%s\",\n \"X\": %s,\n \"K\": %s}\n",
-      rotorbeam::to_string(result.status), rotorbeam::to_string(result.method),
-      rotorbeam::to_string(result.certificate), p.num_states(), seconds.front(),
-      seconds[seconds.size() / 2], repeat, result.relative_residual, result.message.c_str(),
-      result.ok() ? matrix(result.X).c_str() : "null",
-      result.ok() ? matrix(result.K).c_str() : "null");
+  const nlohmann::json report = {
+      {"status", rotorbeam::to_string(result.status)},
+      {"method", rotorbeam::to_string(result.method)},
+      {"certificate", rotorbeam::to_string(result.certificate)},
+      {"n", p.num_states()},
+      {"seconds_best", seconds.front()},
+      {"seconds_median", seconds[seconds.size() / 2]},
+      {"repeat", repeat},
+      {"relative_residual", result.relative_residual},
+      {"message", result.message},
+      {"X", result.ok() ? matrix(result.X) : nlohmann::json()},
+      {"K", result.ok() ? matrix(result.K) : nlohmann::json()}};
+  std::cout << report.dump() << "\n";  // doubles round-trip (17 significant digits)
   return result.ok() ? 0 : 2;
 }
 

@@ -1158,6 +1158,10 @@ double refine(const Problem& p, const CareOptions& options, Buffers& b, CareResu
   if (!(alpha < 0)) return rel;  // not stabilizing: the caller diagnoses
   bool schur_for_x = true;  // b.T/b.U/b.wr belong to the current X
   bool need_extended = false;
+  // With an ill-conditioned R, G = F Fᵀ itself carries a relative error of about
+  // eps / rcond(R): the double residual then measures the equation of a nearby G.
+  const bool g_inexact = p.has_b() && kEps / result.rcond_R > options.tolerance;
+  if (!options.refine_converged && rel <= options.tolerance && !g_inexact) return rel;
   for (int step = 0; step < options.max_refinement_steps; ++step) {
     lyapunov(b);
     ++result.iterations;
@@ -1179,9 +1183,7 @@ double refine(const Problem& p, const CareOptions& options, Buffers& b, CareResu
       break;
     }
   }
-  // With an ill-conditioned R, G = F Fᵀ itself carries a relative error of about
-  // eps / rcond(R): the double residual then measures the equation of a nearby G.
-  if (p.has_b() && kEps / result.rcond_R > options.tolerance) need_extended = true;
+  if (g_inexact) need_extended = true;
   if (need_extended && options.extended_precision_refinement && options.max_refinement_steps > 0) {
     prepare_extended(p, b);
     double rel_extended = residual_extended(p, b, b.X);

@@ -75,6 +75,12 @@ SdreController::SdreController(const ControlOptions& options, const Dynamics& pl
   // reused while it meets that on the new matrices, else Newton–Kleinman refines it.
   care_options_.tolerance = 1e-10;
   care_options_.acceptable_residual = 1e-9;
+  // The controller uses K, not digits of X beyond what the residual bound implies: the cold
+  // solve is refined only while its residual exceeds the tolerance, and never on in long
+  // double for X's forward accuracy alone (that was half of an FD N = 21 cold solve); the
+  // warm updates that follow refine X at every step anyway.
+  care_options_.correction_tolerance = 1e-6;
+  care_options_.refine_converged = false;
   workspace_.resize(static_cast<Eigen::Index>(z_indices_.size()),
                     static_cast<Eigen::Index>(input_columns_.size()));
 }
@@ -200,6 +206,7 @@ void SdreController::update(double time, const Eigen::Ref<const Eigen::VectorXd>
   ++solves_;
   solver_seconds_ += seconds;
   if (riccati_.certificate == CareCertificate::lyapunov) ++lyapunov_certificates_;
+  lyapunov_solves_ += riccati_.iterations;
   switch (riccati_.method) {
     case CareMethod::reused: ++reused_; warm_seconds_ += seconds; break;
     case CareMethod::newton: ++newton_updates_; warm_seconds_ += seconds; break;
@@ -292,6 +299,7 @@ nlohmann::json SdreController::report() const {
           {"extrapolated_solutions", extrapolated_},
           {"reused_solutions", reused_},
           {"lyapunov_certificates", lyapunov_certificates_},
+          {"lyapunov_solves", lyapunov_solves_},
           {"newton_fallbacks", fallbacks_},
           {"worst_relative_residual", worst_residual_},
           {"solver_seconds", solver_seconds_},

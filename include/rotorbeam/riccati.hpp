@@ -182,6 +182,10 @@ struct CareOptions {
   double correction_tolerance = 1e-13;  ///< [-] refinement goes on while ‖ΔX‖_F > this·‖X‖_F
   int max_newton_iterations = 50;       ///< [-] Newton–Kleinman steps from a start, then fallback
   int max_refinement_steps = 6;         ///< [-] Newton steps after a direct solve, per precision
+  /// Refine a direct solution that already meets `tolerance` (for X's forward accuracy, which
+  /// the residual does not bound when X is ill-conditioned). The SDRE controller turns it off:
+  /// its warm updates refine X anyway.
+  bool refine_converged = true;
   bool exact_line_search = true;        ///< Benner–Byers line search in Newton–Kleinman steps
   bool reuse_start = true;              ///< Newton: return the start if it meets the tolerance
   bool fallback_to_direct = true;       ///< Newton: direct solve when the start is unusable

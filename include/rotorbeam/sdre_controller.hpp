@@ -95,7 +95,7 @@ class SdreController final : public Controller {
 
   // Figures for the report.
   long solves_ = 0, direct_solves_ = 0, newton_updates_ = 0, reused_ = 0, fallbacks_ = 0;
-  long chord_updates_ = 0, extrapolated_ = 0, lyapunov_certificates_ = 0;
+  long chord_updates_ = 0, extrapolated_ = 0, lyapunov_certificates_ = 0, lyapunov_solves_ = 0;
   long saturated_updates_ = 0;
   double worst_residual_ = 0.0, solver_seconds_ = 0.0, direct_seconds_ = 0.0, warm_seconds_ = 0.0;
   double max_abs_torque_ = 0.0;
