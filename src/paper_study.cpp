@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -82,18 +83,52 @@ nlohmann::json optional_number(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-}  // namespace
-
-nlohmann::json run_paper_study(const PaperStudyOptions& options, const std::filesystem::path& directory,
-                               const std::function<void(const std::vector<CaseProgress>&)>& progress) {
-  const std::vector<StudyCase> cases = study_cases(options);
-  // Validate every case (and its step) before anything is written.
+// Every case's configuration, checked (and its step) so that bad input is found before
+// anything is written.
+std::vector<RunConfig> checked_configs(const PaperStudyOptions& options, const std::vector<StudyCase>& cases) {
   std::vector<RunConfig> configs;
   for (const StudyCase& c : cases) {
     configs.push_back(case_config(options, c));
     check_runnable(configs.back());
   }
-  for (const StudyCase& c : cases) prepare_output_directory(directory / "cases" / c.id, true);
+  return configs;
+}
+
+// As `rotorbeam run` (prepare_output_directory): an earlier study stays unless overwrite.
+void check_no_study(const PaperStudyOptions& options, const std::filesystem::path& directory) {
+  if (options.overwrite) return;
+  for (const char* name : {"study.json", "cases/"}) {
+    std::error_code error;
+    if (std::filesystem::exists(directory / name, error)) {
+      throw InputError("output directory \"" + directory.string() + "\" already holds a study (" + name +
+                       "); pass --overwrite to replace it, or choose another with --out");
+    }
+  }
+}
+
+}  // namespace
+
+void check_paper_study(const PaperStudyOptions& options, const std::filesystem::path& directory) {
+  checked_configs(options, study_cases(options));
+  check_no_study(options, directory);
+}
+
+nlohmann::json run_paper_study(const PaperStudyOptions& options, const std::filesystem::path& directory,
+                               const std::function<void(const std::vector<CaseProgress>&)>& progress) {
+  const std::vector<StudyCase> cases = study_cases(options);
+  const std::vector<RunConfig> configs = checked_configs(options, cases);
+  check_no_study(options, directory);
+  for (const StudyCase& c : cases) prepare_output_directory(directory / "cases" / c.id, options.overwrite);
+  // Replacing: the old study.json and report.md go now, so that a study that dies (or runs
+  // without the report) never leaves them beside the new cases.
+  for (const char* name : {"study.json", "report.md"}) {
+    std::error_code error;
+    if (options.overwrite && std::filesystem::exists(directory / name, error) &&
+        !std::filesystem::remove(directory / name, error)) {
+      throw InputError("output directory \"" + directory.string() + "\": cannot remove the old " + name + " (" +
+                       error.message() + ")");
+    }
+  }
 
   std::vector<CaseProgress> states(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) states[i] = {cases[i].id, 0.0, options.end, 0.0, false, ""};
@@ -101,15 +136,18 @@ nlohmann::json run_paper_study(const PaperStudyOptions& options, const std::file
   std::vector<RunOutcome> outcomes(cases.size());
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};  // set when a case throws: the others stop at their next step
+  std::exception_ptr failure;     // the first exception in a worker, rethrown after the join
   const auto study_start = std::chrono::steady_clock::now();
 
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < cases.size(); i = next++) {
+  const auto run_cases = [&] {
+    for (std::size_t i = next++; i < cases.size() && !stop.load(); i = next++) {
       const auto start = std::chrono::steady_clock::now();
       const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
       const auto plant = make_discretization(configs[i].parameters, configs[i].discretization);
       traces[i] = std::make_unique<Trace>(plant.get());
       RunHooks hooks;
+      hooks.stop_requested = &stop;
       hooks.also_record = traces[i].get();
       long rows = 0;
       hooks.progress = [&](double t) {
@@ -129,10 +167,20 @@ nlohmann::json run_paper_study(const PaperStudyOptions& options, const std::file
       if (progress) progress(states);
     }
   };
+  const auto worker = [&] {
+    try {
+      run_cases();
+    } catch (...) {  // an exception leaving a thread would std::terminate
+      std::lock_guard lock(mutex);
+      if (!failure) failure = std::current_exception();
+      stop.store(true);
+    }
+  };
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(cases.size())); ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - study_start).count();
 
   nlohmann::json study;

@@ -3,7 +3,10 @@
 // per-case summaries, and the hover speeds equal the closed form of MODEL.md §9.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,8 +16,12 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "rotorbeam/errors.hpp"
+#include "rotorbeam/paper_study.hpp"
 
 namespace {
 
@@ -154,6 +161,60 @@ TEST_F(ReducedPaperStudy, HoverSpeedsEqualTheClosedForm) {
     EXPECT_NE(report.find("| " + format4(alpha_deg) + " | " + format4(closed_form) + " |"), std::string::npos)
         << "hover row for alpha = " << alpha_deg;
   }
+}
+
+// A study already in the directory is not replaced without --overwrite (as `rotorbeam run`).
+TEST(PaperStudy, ExistingStudyNeedsOverwrite) {
+  const fs::path directory = fs::temp_directory_path() / ("rotorbeam_paper_overwrite_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  const fs::path log = directory.string() + ".log";
+  const auto paper = [&](const std::string& extra) {
+    const std::string command = std::string(ROTORBEAM_CLI) + " paper --out " + directory.string() +
+                                " --nodes 5 --jobs 2 --no-variants --no-report " + extra + " > " +
+                                log.string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  };
+  ASSERT_EQ(paper("--end 0.01"), 0) << read_file(log);
+  const std::string study = read_file(directory / "study.json");
+
+  EXPECT_EQ(paper("--end 0.01"), 2) << read_file(log);
+  const std::string error = read_file(log);
+  EXPECT_EQ(error.rfind("rotorbeam: error: ", 0), 0u) << error;
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
+  EXPECT_NE(error.find("already holds a study (study.json)"), std::string::npos) << error;
+  EXPECT_NE(error.find("--overwrite"), std::string::npos) << error;
+  EXPECT_EQ(read_file(directory / "study.json"), study) << "the earlier study must stay as it was";
+
+  // Cases without a study.json (a study that died) are kept too.
+  fs::remove(directory / "study.json");
+  EXPECT_EQ(paper("--end 0.01"), 2) << read_file(log);
+  EXPECT_NE(read_file(log).find("(cases/)"), std::string::npos) << read_file(log);
+
+  std::ofstream(directory / "report.md") << "an old report\n";
+  ASSERT_EQ(paper("--overwrite --end 0.02"), 0) << read_file(log);
+  EXPECT_FALSE(fs::exists(directory / "report.md")) << "an old report must not stay beside a new study";
+  const nlohmann::json replaced = nlohmann::json::parse(read_file(directory / "study.json"));
+  EXPECT_EQ(replaced["settings"]["end"].get<double>(), 0.02);
+  fs::remove_all(directory);
+  fs::remove(log);
+}
+
+// An exception inside a worker thread reaches the caller (it used to std::terminate).
+TEST(PaperStudy, ExceptionInAWorkerIsRethrown) {
+  const fs::path directory = fs::temp_directory_path() / ("rotorbeam_paper_throw_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  rotorbeam::PaperStudyOptions options;
+  options.end = 0.01;
+  options.nodes = 5;
+  options.jobs = 2;
+  options.variants = false;
+  const auto failing_display = [](const std::vector<rotorbeam::CaseProgress>&) {
+    throw rotorbeam::RunError("the display failed");
+  };
+  EXPECT_THROW(rotorbeam::run_paper_study(options, directory, failing_display), rotorbeam::RunError);
+  EXPECT_FALSE(fs::exists(directory / "study.json"));
+  fs::remove_all(directory);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// rotorbeam paper [--out DIR] [--set ...] [--end T] [--nodes N] [--jobs J]: the paper's study
+// rotorbeam paper [--out DIR] [--overwrite] [--set ...] [--end T] [--nodes N] [--jobs J]: the paper's study
 // (MODEL.md §9) in parallel, then figures and report.md by scripts/paper_report.py.
 
 #include <unistd.h>
@@ -102,6 +102,7 @@ class ProgressDisplay {
 void run(PaperArguments& arguments) {
   arguments.study.variants = !arguments.no_variants;
   const std::filesystem::path directory(arguments.out);
+  check_paper_study(arguments.study, directory);  // bad input is reported before anything else
   ProgressDisplay display;
   std::cerr << "rotorbeam paper: running the study into " << directory.string() << '\n';
   const nlohmann::json study = run_paper_study(arguments.study, directory, std::ref(display));
@@ -129,6 +130,8 @@ void add_paper_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "paper", "Run the paper's twelve cases (and the weighting and 3-mode variants) in parallel, with figures and report.md");
   command->add_option("--out", arguments->out, "Output directory (default: results/paper)");
+  command->add_flag("--overwrite", arguments->study.overwrite,
+                    "Replace a study already in the output directory (study.json, cases/)");
   command->add_option("--set", arguments->study.overrides, "Override a value in every case, e.g. --set hub.mass=2");
   command->add_option("--end", arguments->study.end, "Simulated duration of each case [s] (default 5)");
   command->add_option("--nodes", arguments->study.nodes, "Finite-difference nodes (default 21, as the paper)");

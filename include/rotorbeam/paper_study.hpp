@@ -22,6 +22,7 @@ struct PaperStudyOptions {
   int jobs = 0;       ///< parallel cases; 0 = the machine's cores
   bool variants = true;  ///< also run the integral-weighting and 3-mode variants
   std::vector<std::string> overrides;  ///< --set section.key=value for every case
+  bool overwrite = false;  ///< replace a study already in the directory (study.json, cases/)
 };
 
 /// Progress of one case, for the display.
@@ -34,8 +35,16 @@ struct CaseProgress {
   std::string status;
 };
 
+/// Checks what can be checked before anything is written: every case's configuration and
+/// step, and that `directory` holds no study (study.json or cases/) unless
+/// `options.overwrite`. Throws InputError.
+void check_paper_study(const PaperStudyOptions& options, const std::filesystem::path& directory);
+
 /// Runs the study into `directory` (cases/<id>/…, study.json) and returns study.json's
-/// content. `progress` is called (from worker threads, serialized) as cases advance.
+/// content. Checks first (check_paper_study); when replacing a study, its study.json and
+/// report.md are removed before the cases start. `progress` is called (from worker threads, serialized) as
+/// cases advance. An exception in a case stops the other cases at their next step and is
+/// rethrown once every worker has finished.
 nlohmann::json run_paper_study(const PaperStudyOptions& options, const std::filesystem::path& directory,
                                const std::function<void(const std::vector<CaseProgress>&)>& progress = {});
 
