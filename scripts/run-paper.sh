@@ -6,5 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-dependencies.sh
 scripts/build.sh
-build/rotorbeam paper --out results/paper "$@"
+# Rerunning the main job replaces the previous study in results/paper/ (--overwrite).
+build/rotorbeam paper --out results/paper --overwrite "$@"
 echo "The report is results/paper/report.md (figures in results/paper/figures/)."
