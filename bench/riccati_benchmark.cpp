@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -200,13 +201,17 @@ void warm_benchmark(benchmark::State& state, const std::string& name,
   CareWorkspace workspace = saved;
   CareResult result;
   MatrixXd X0 = start.X;
+  // Manual timing of the solve alone: restoring the workspace is not part of an update, and
+  // PauseTiming/ResumeTiming would add about a microsecond per iteration (the am1 update
+  // itself takes a few).
   for (auto _ : state) {
-    state.PauseTiming();
     workspace = saved;
     X0 = start.X;
-    state.ResumeTiming();
+    const auto begin = std::chrono::steady_clock::now();
     rotorbeam::solve_care_newton(p.A, p.B, p.R, p.Q, X0, options, workspace, result);
     benchmark::DoNotOptimize(result.X.data());
+    state.SetIterationTime(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
   }
   if (!check(state, result)) return;
   set_common_counters(state, p, result);
@@ -361,10 +366,12 @@ void register_benchmarks() {
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("warm/" + name).c_str(), warm_benchmark, name,
                                  rotorbeam::CareWarmMethod::chord)
-        ->Unit(benchmark::kMicrosecond);
+        ->Unit(benchmark::kMicrosecond)
+        ->UseManualTime();
     benchmark::RegisterBenchmark(("warm_newton/" + name).c_str(), warm_benchmark, name,
                                  rotorbeam::CareWarmMethod::newton_kleinman)
-        ->Unit(benchmark::kMicrosecond);
+        ->Unit(benchmark::kMicrosecond)
+        ->UseManualTime();
     benchmark::RegisterBenchmark(("floor/" + name).c_str(), floor_benchmark, name)
         ->Unit(benchmark::kMicrosecond);
   }

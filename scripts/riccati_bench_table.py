@@ -10,7 +10,9 @@ case, from the same run:
   - the ratios the targets of docs/performance.md are about: direct / warm (≥ 5) and
     warm / floor (≤ 3);
   - one closed-loop step (SDRE update + RK4 step) and how much faster than real time that is.
-Times are CPU time; with repetitions, the median over the repetitions.
+Times are CPU time, except for the warm updates: they are timed by hand around the solve
+(steady clock), without the restoring of the workspace between iterations; with
+repetitions, the median over the repetitions.
 
     /usr/bin/python3 scripts/riccati_bench_table.py build-bench/riccati_benchmark.json
 """
@@ -41,7 +43,10 @@ def load(path):
         kind = entry.get("aggregate_name") if entry.get("run_type") == "aggregate" else "iteration"
         if kind not in ("median", "iteration"):
             continue
-        time_us = entry["cpu_time"] * SCALE_TO_US[entry.get("time_unit", "ns")]
+        # Manually timed benchmarks (warm/…: the solve alone, without restoring the
+        # workspace) report their time as real time.
+        manual = "manual_time" in entry.get("run_name", entry["name"])
+        time_us = entry["real_time" if manual else "cpu_time"] * SCALE_TO_US[entry.get("time_unit", "ns")]
         if kind == "median" or "time_us" not in row or time_us < row["time_us"]:
             row.update(entry)
             row["time_us"] = time_us
