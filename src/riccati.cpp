@@ -31,6 +31,12 @@ void dtrsyl_(const char* trana, const char* tranb, const int* isgn, const int* m
              const double* a, const int* lda, const double* b, const int* ldb, double* c,
              const int* ldc, double* scale, int* info, std::size_t, std::size_t);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+void dtrevc_(const char* side, const char* howmny, int* select, const int* n, const double* t,
+             const int* ldt, double* vl, const int* ldvl, double* vr, const int* ldvr,
+             const int* mm, int* m, double* work, int* info, std::size_t, std::size_t);
+void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
+void dgetri_(const int* n, double* a, const int* lda, const int* ipiv, double* work,
+             const int* lwork, int* info);
 void sb03my_(const char* trana, const int* n, const double* a, const int* lda, double* c,
              const int* ldc, double* scale, int* info, std::size_t);
 void dpocon_(const char* uplo, const int* n, const double* a, const int* lda, const double* anorm,
@@ -185,6 +191,15 @@ struct CareWorkspace::Buffers {
   // Chord steps: the Schur form of the last stable closed loop factored with vectors.
   MatrixXd chord_T, chord_U, step_residual;
   bool chord_valid = false;
+  // ... and its real eigenvector basis (chord_eigenbasis): Ac = S D S⁻¹ with D block diagonal,
+  // blocks [a] or [[a, b], [−b, a]] (b > 0), so that a chord step needs no triangular solve.
+  MatrixXd chord_S, chord_S_inverse, eigen_vectors;
+  VectorXd chord_wr, chord_wi;  // eigenvalues of the chord basis (b.wr/b.wi move on)
+  std::vector<Index> block_start;  // first column of each block of D
+  Index block_count = 0;
+  std::vector<int> getrf_pivots;
+  std::vector<double> trevc_work, getri_work;
+  bool chord_eigen_valid = false;
   // Warm start history: the two previous results of this workspace.
   MatrixXd X_start, X_last, X_last2;
   int history = 0;
@@ -237,7 +252,8 @@ void CareWorkspace::Buffers::resize(Index num_states, Index num_inputs) {
   pocon_iwork.assign(std::max<Index>(m, 1), 0);
   for (MatrixXd* M : {&X, &X_previous, &Delta, &residual, &AtX, &XGX, &Ac, &T, &U, &C, &W,
                       &chord_T, &chord_U, &step_residual, &X_start, &X_last, &X_last2, &abs_A, &abs_X,
-                      &abs_product, &certificate_M, &X_proven_positive}) {
+                      &abs_product, &certificate_M, &X_proven_positive, &chord_S,
+                      &chord_S_inverse, &eigen_vectors}) {
     M->resize(n, n);
   }
   abs_F.resize(n, m);
@@ -248,6 +264,14 @@ void CareWorkspace::Buffers::resize(Index num_states, Index num_inputs) {
   rows_structured = false;
   certificate_scale.resize(n);
   chord_valid = false;
+  chord_eigen_valid = false;
+  block_start.assign(std::max<Index>(n, 1), 0);
+  chord_wr.resize(n);
+  chord_wi.resize(n);
+  block_count = 0;
+  getrf_pivots.assign(std::max<Index>(n, 1), 0);
+  trevc_work.assign(3 * std::max<Index>(n, 1), 0.0);
+  getri_work.assign(64 * std::max<Index>(n, 1), 0.0);
   chord_contraction_seen = 0;
   lyapunov_refusals = 0;
   lyapunov_pause = 0;
@@ -669,6 +693,145 @@ void closed_loop(const Problem& p, Buffers& b, const MatrixXd& X) {
   }
 }
 
+/// [-] a chord basis whose eigenvectors are worse conditioned than this (1-norm) is used
+/// through its Schur form instead: the eigenbasis step would lose too many digits.
+constexpr double kMaxEigenbasisCondition = 1e8;
+
+/// The real eigenvector basis of the chord Schur form (b.chord_T, b.chord_U): S = U V with T V =
+/// V D (LAPACK dtrevc; a complex pair a ± ib, b > 0, gives the columns Re v, Im v and the block
+/// [[a, b], [−b, a]] of D), and S⁻¹ (dgetrf + dgetri). With it the chord step's Lyapunov
+/// equation splits into independent 1×1 … 4×4 systems (chord_lyapunov). The step only has to
+/// reduce a small residual, and its result is judged by the true residual, so the basis may be
+/// moderately ill-conditioned (cond(S) ≈ 2e4 for the FD N = 21 controller); beyond
+/// kMaxEigenbasisCondition, or if a step fails, the Schur form is used (SB03MY).
+void chord_eigenbasis(Buffers& b) {
+  b.chord_eigen_valid = false;
+  const int n = fortran_int(b.n);
+  if (n == 0) return;
+  const int lda = std::max(1, n);
+  int used = 0;
+  int info = 0;
+  dtrevc_("R", "A", nullptr, &n, b.chord_T.data(), &lda, nullptr, &lda, b.eigen_vectors.data(),
+          &lda, &n, &used, b.trevc_work.data(), &info, 1, 1);
+  if (info != 0 || used != n) return;
+  b.chord_wr = b.wr;
+  b.chord_wi = b.wi;
+  b.block_count = 0;
+  for (Index j = 0; j < b.n; ++j) {
+    b.block_start[b.block_count++] = j;
+    if (b.wi[j] != 0) ++j;  // a complex pair: wi[j] > 0, wi[j + 1] < 0 (dgees order)
+  }
+  multiply(b.chord_S, b.chord_U, b.eigen_vectors);
+  b.chord_S_inverse = b.chord_S;
+  dgetrf_(&n, &n, b.chord_S_inverse.data(), &lda, b.getrf_pivots.data(), &info);
+  if (info != 0) return;
+  const int lwork = static_cast<int>(b.getri_work.size());
+  dgetri_(&n, b.chord_S_inverse.data(), &lda, b.getrf_pivots.data(), b.getri_work.data(), &lwork,
+          &info);
+  if (info != 0 || !b.chord_S_inverse.allFinite()) return;
+  const double condition = b.chord_S.cwiseAbs().colwise().sum().maxCoeff() *
+                           b.chord_S_inverse.cwiseAbs().colwise().sum().maxCoeff();
+  b.chord_eigen_valid = condition <= kMaxEigenbasisCondition;
+}
+
+/// D_iᵀ Z + Z D_j = C for one block pair of the chord eigenbasis (sizes p, q ≤ 2), Z and C
+/// p×q in column-major storage with leading dimension ld: Gaussian elimination with partial
+/// pivoting on the pq × pq system (I_q ⊗ D_iᵀ + D_jᵀ ⊗ I_p). False when it is singular to
+/// working precision (λ_i + λ_j ≈ 0: impossible for a stable basis, a guard only).
+bool solve_block_pair(const double (&Di)[2][2], int p, const double (&Dj)[2][2], int q,
+                      double* Z, Index ld) {
+  const int size = p * q;
+  double K[4][5];  // augmented
+  // Unknown index u = r + p·c for Z(r, c); equation (r, c): Σ_k Di(k, r) Z(k, c) + Σ_k Z(r, k) Dj(k, c).
+  for (int c = 0; c < q; ++c) {
+    for (int r = 0; r < p; ++r) {
+      const int e = r + p * c;
+      for (int u = 0; u < size; ++u) K[e][u] = 0;
+      for (int k = 0; k < p; ++k) K[e][k + p * c] += Di[k][r];
+      for (int k = 0; k < q; ++k) K[e][r + p * k] += Dj[k][c];
+      K[e][size] = Z[r + c * ld];
+    }
+  }
+  double scale = 0;
+  for (int e = 0; e < size; ++e) {
+    for (int u = 0; u < size; ++u) scale = std::max(scale, std::abs(K[e][u]));
+  }
+  for (int col = 0; col < size; ++col) {
+    int pivot = col;
+    for (int e = col + 1; e < size; ++e) {
+      if (std::abs(K[e][col]) > std::abs(K[pivot][col])) pivot = e;
+    }
+    if (!(std::abs(K[pivot][col]) > 64 * kEps * scale)) return false;
+    if (pivot != col) {
+      for (int u = 0; u <= size; ++u) std::swap(K[pivot][u], K[col][u]);
+    }
+    for (int e = col + 1; e < size; ++e) {
+      const double f = K[e][col] / K[col][col];
+      for (int u = col; u <= size; ++u) K[e][u] -= f * K[col][u];
+    }
+  }
+  double z[4];
+  for (int e = size - 1; e >= 0; --e) {
+    double sum = K[e][size];
+    for (int u = e + 1; u < size; ++u) sum -= K[e][u] * z[u];
+    z[e] = sum / K[e][e];
+  }
+  for (int c = 0; c < q; ++c) {
+    for (int r = 0; r < p; ++r) Z[r + c * ld] = z[r + p * c];
+  }
+  return true;
+}
+
+/// The chord step's equation Acᵀ Δ + Δ Ac = −b.residual → b.Delta in the eigenbasis of the frozen
+/// closed loop Ac = S D S⁻¹: Z = Sᵀ Δ S solves Dᵀ Z + Z D = −Sᵀ R S block pair by block pair,
+/// then Δ = S⁻ᵀ Z S⁻¹. Same products as the Schur route, no triangular solve. False when a block
+/// system is singular or the result not finite (the caller then uses the Schur form).
+bool chord_lyapunov(Buffers& b) {
+  const Index n = b.n;
+  multiply(b.W, b.residual, b.chord_S);
+  multiply_lower(b.C, b.chord_S.transpose(), b.W);  // lower triangle of Sᵀ R S
+  const auto block = [&](Index k, double (&D)[2][2]) {
+    const Index j = b.block_start[k];
+    D[0][0] = b.chord_wr[j];
+    if (b.chord_wi[j] == 0) return 1;
+    // dtrevc's columns Re v, Im v for λ = a + ib, b > 0: T [u v] = [u v] [[a, b], [−b, a]].
+    D[0][1] = b.chord_wi[j];
+    D[1][0] = -b.chord_wi[j];
+    D[1][1] = b.chord_wr[j];
+    return 2;
+  };
+  const Index ld = b.C.outerStride();
+  for (Index i = 0; i < b.block_count; ++i) {
+    double Di[2][2];
+    const int p = block(i, Di);
+    const Index ri = b.block_start[i];
+    for (Index j = 0; j <= i; ++j) {  // lower triangle: row block i, column block j ≤ i
+      double Dj[2][2];
+      const int q = block(j, Dj);
+      const Index cj = b.block_start[j];
+      double* Z = &b.C(ri, cj);
+      if (i == j) {  // the diagonal block: its lower triangle holds the data, mirror it
+        if (p == 2) Z[ld] = Z[1];
+      }
+      for (int c = 0; c < q; ++c) {
+        for (int r = 0; r < p; ++r) Z[r + c * ld] = -Z[r + c * ld];
+      }
+      if (!solve_block_pair(Di, p, Dj, q, Z, ld)) return false;
+      if (i == j && p == 2) Z[1] = Z[ld] = 0.5 * (Z[1] + Z[ld]);
+    }
+  }
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = j + 1; i < n; ++i) b.C(j, i) = b.C(i, j);
+  }
+  // Δ = S⁻ᵀ Z S⁻¹, symmetric: the lower triangle, mirrored.
+  multiply(b.W, b.chord_S_inverse.transpose(), b.C);
+  multiply_lower(b.Delta, b.W, b.chord_S_inverse);
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = j + 1; i < n; ++i) b.Delta(j, i) = b.Delta(i, j);
+  }
+  return b.Delta.allFinite();
+}
+
 /// Real Schur form b.Ac = U T Uᵀ (LAPACK dgees); returns the spectral abscissa, or NaN when
 /// the QR algorithm fails. Without vectors only T and the eigenvalues are valid.
 double schur(Buffers& b, bool with_vectors) {
@@ -688,6 +851,7 @@ double schur(Buffers& b, bool with_vectors) {
     b.chord_T = b.T;
     b.chord_U = b.U;
     b.chord_valid = true;
+    chord_eigenbasis(b);
   }
   return alpha;
 }
@@ -1494,7 +1658,8 @@ ChordExit chord_update(const Problem& p, const CareOptions& options, Buffers& b,
     b.extrapolation_pause = 16;
   };
   const auto chord_step = [&] {
-    lyapunov(b, b.chord_T, b.chord_U);
+    if (!(fresh_basis || !b.chord_eigen_valid) && !chord_lyapunov(b)) b.chord_eigen_valid = false;
+    if (fresh_basis || !b.chord_eigen_valid) lyapunov(b, b.chord_T, b.chord_U);
     ++result.iterations;
     if (!fresh_basis) {
       ++frozen_steps;
