@@ -63,8 +63,10 @@
 //
 //     Tᵀ Ŷ + Ŷ T = −Uᵀ R(X) U,    Δ = U Ŷ Uᵀ,    X ← X + Δ,
 //
-// (SLICOT SB03MY, Bartels–Stewart for a symmetric right side), i.e. the Newton step of a nearby
-// closed loop: convergence is linear with the rate ‖L₀⁻¹(L − L₀)‖ of the two Lyapunov operators,
+// i.e. the Newton step of a nearby closed loop. It is solved in the real eigenvector basis of
+// that closed loop, U T Uᵀ = S D S⁻¹ (LAPACK dtrevc; D has 1×1 and 2×2 blocks), where it splits
+// into independent 1×1 … 4×4 block systems: Dᵀ Z + Z D = −Sᵀ R(X) S, Δ = S⁻ᵀ Z S⁻¹; through the
+// Schur form with SLICOT SB03MY (Bartels–Stewart) when cond(S) > 1e8 or a block is singular: convergence is linear with the rate ‖L₀⁻¹(L − L₀)‖ of the two Lyapunov operators,
 // about 1e-2 per step between SDRE updates 0.14 ms apart. The residual R(X) is always the true
 // one, so the answer is as exact as Newton's; only the path differs. When a step shrinks the
 // residual by less than `chord_contraction`, or after `max_chord_steps`, the basis is stale: the
