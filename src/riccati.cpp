@@ -810,9 +810,7 @@ bool chord_lyapunov(Buffers& b) {
       const int q = block(j, Dj);
       const Index cj = b.block_start[j];
       double* Z = &b.C(ri, cj);
-      if (i == j) {  // the diagonal block: its lower triangle holds the data, mirror it
-        if (p == 2) Z[ld] = Z[1];
-      }
+      if (i == j && p == 2) Z[ld] = Z[1];  // a diagonal block: only its lower triangle was formed
       for (int c = 0; c < q; ++c) {
         for (int r = 0; r < p; ++r) Z[r + c * ld] = -Z[r + c * ld];
       }
@@ -1658,8 +1656,13 @@ ChordExit chord_update(const Problem& p, const CareOptions& options, Buffers& b,
     b.extrapolation_pause = 16;
   };
   const auto chord_step = [&] {
-    if (!(fresh_basis || !b.chord_eigen_valid) && !chord_lyapunov(b)) b.chord_eigen_valid = false;
-    if (fresh_basis || !b.chord_eigen_valid) lyapunov(b, b.chord_T, b.chord_U);
+    // A fresh basis (the current X's own Schur form) takes Newton's step by SB03MY; a frozen one
+    // the eigenbasis step, unless that basis is unusable (then the Schur form from now on).
+    const bool eigen_step = !fresh_basis && b.chord_eigen_valid;
+    if (!eigen_step || !chord_lyapunov(b)) {
+      if (eigen_step) b.chord_eigen_valid = false;
+      lyapunov(b, b.chord_T, b.chord_U);
+    }
     ++result.iterations;
     if (!fresh_basis) {
       ++frozen_steps;
