@@ -106,6 +106,7 @@ const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_value
       {"discretization.method", {"assumed-modes", "assumed-modes"}},
       {"discretization.modes", {"4", 4}},
       {"discretization.nodes", {"31", 31}},
+      {"discretization.tip_load_points", {"10", 10}},
       {"environment.air_density", {"1.0", 1.0}},
       {"environment.gravity", {"9.8", 9.8}},
       {"hub.inertia", {"0.01", 0.01}},
@@ -478,6 +479,13 @@ TEST(Config, DiscretizationLimits) {
   expect_error("", {"discretization.modes=0"}, {"discretization.modes = 0", "between 1 and 40"});
   expect_error("", {"discretization.modes=41"}, {"discretization.modes = 41", "between 1 and 40"});
   EXPECT_EQ(input_error("", {"discretization.modes=40"}), "");
+  expect_error("", {"discretization.tip_load_points=-1"},
+               {"discretization.tip_load_points = -1", "between 0 and 1000"});
+  expect_error("", {"discretization.tip_load_points=1001"},
+               {"discretization.tip_load_points = 1001", "between 0 and 1000"});
+  expect_error("", {"discretization.method=assumed-modes", "discretization.tip_load_points=20"},
+               {"discretization.tip_load_points = 20", "applies to finite differences"});
+  EXPECT_EQ(input_error("", {"discretization.tip_load_points=1000"}), "");
   expect_error("", {"discretization.method=spectral"},
                {"discretization.method = \"spectral\"", "allowed"});
   expect_error("", {"aerodynamics.model=thin-airfoil"}, {"aerodynamics.model", "\"flat-plate\""});

@@ -253,6 +253,10 @@ const std::vector<KeyEntry>& key_table() {
                         ROTORBEAM_OPTION(discretization.nodes)));
     t.push_back(integer({"discretization.modes", "", "1", "assumed modes n, 1 to 40"},
                         ROTORBEAM_OPTION(discretization.modes)));
+    t.push_back(integer({"discretization.tip_load_points", "", "0",
+                         "FD: the air loads also on M - 1 points clustered at the tip, 0 to 1000 "
+                         "(0 = on the nodes only, the paper's)"},
+                        ROTORBEAM_OPTION(discretization.tip_load_points)));
     // [initial]
     t.push_back(number({"initial.height", "m", "0.0", "hub height h(0)"},
                        ROTORBEAM_OPTION(initial.height)));

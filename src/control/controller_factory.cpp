@@ -14,6 +14,9 @@ std::unique_ptr<Controller> make_controller(const ControlOptions& control,
   if (control.model.method) model_options.method = *control.model.method;
   if (control.model.nodes != 0) model_options.nodes = control.model.nodes;
   if (control.model.modes != 0) model_options.modes = control.model.modes;
+  // The plant's FD load grid (D35a) has no meaning on an assumed-modes controller model.
+  if (model_options.method == DiscretizationMethod::assumed_modes)
+    model_options.tip_load_points = 0;
   const bool same_as_plant = model_options.method == plant_discretization.method &&
                              model_options.nodes == plant_discretization.nodes &&
                              model_options.modes == plant_discretization.modes;

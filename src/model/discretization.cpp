@@ -14,6 +14,16 @@ void DiscretizationOptions::validate() const {
     throw InputError("discretization.nodes = " + std::to_string(nodes) + ": must be at least " +
                      std::to_string(FiniteDifferenceBeam::kMinNodes));
   }
+  if (tip_load_points < 0 || tip_load_points > FiniteDifferenceBeam::kMaxTipLoadPoints) {
+    throw InputError("discretization.tip_load_points = " + std::to_string(tip_load_points) +
+                     ": must be between 0 and " +
+                     std::to_string(FiniteDifferenceBeam::kMaxTipLoadPoints));
+  }
+  if (method == DiscretizationMethod::assumed_modes && tip_load_points != 0) {
+    throw InputError("discretization.tip_load_points = " + std::to_string(tip_load_points) +
+                     ": applies to finite differences; the assumed modes integrate the air "
+                     "loads on their own Gauss grid (leave it at 0)");
+  }
   if (modes < 1 || modes > AssumedModesBeam::kMaxModes) {
     throw InputError("discretization.modes = " + std::to_string(modes) +
                      ": must be between 1 and " + std::to_string(AssumedModesBeam::kMaxModes));
@@ -28,7 +38,7 @@ std::unique_ptr<HubBeamSystem> make_discretization(const Parameters& parameters,
   switch (options.method) {
     case DiscretizationMethod::finite_difference:
       return std::make_unique<FiniteDifferenceBeam>(parameters, std::move(aerodynamics),
-                                                    options.nodes);
+                                                    options.nodes, options.tip_load_points);
     case DiscretizationMethod::assumed_modes:
       return std::make_unique<AssumedModesBeam>(parameters, std::move(aerodynamics), options.modes,
                                                 options.nodes);

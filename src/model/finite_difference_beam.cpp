@@ -11,8 +11,10 @@ namespace rotorbeam {
 
 FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
                                            std::shared_ptr<const AerodynamicModel> aerodynamics,
-                                           int num_nodes)
-    : HubBeamSystem(parameters, std::move(aerodynamics)), num_nodes_(num_nodes) {
+                                           int num_nodes, int tip_load_points)
+    : HubBeamSystem(parameters, std::move(aerodynamics)),
+      num_nodes_(num_nodes),
+      tip_load_points_(tip_load_points) {
   if (num_nodes < kMinNodes) {
     throw InputError("discretization.nodes = " + std::to_string(num_nodes) +
                      ": the finite-difference beam needs at least " + std::to_string(kMinNodes) +
@@ -23,6 +25,10 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
                      ": the finite-difference beam takes at most " + std::to_string(kMaxNodes) +
                      " nodes (its stable step falls as 1/N^2)");
   }
+  if (tip_load_points < 0 || tip_load_points > kMaxTipLoadPoints) {
+    throw InputError("discretization.tip_load_points = " + std::to_string(tip_load_points) +
+                     ": must be between 0 and " + std::to_string(kMaxTipLoadPoints));
+  }
   const double length = parameters_.length;
   const double rho_a = parameters_.mass_per_length();
   const double ei = parameters_.bending_stiffness();
@@ -32,16 +38,16 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
   node_spacing_ = length / (num_nodes - 1);
   weights_ = simpson_weights(num_nodes);
 
-  // The load grid is the nodes themselves (node 1 included: v_1 = v̇_1 = 0, docs/model.md (D35)).
-  grid_points_ = Eigen::VectorXd::LinSpaced(num_nodes, 0.0, length);
-  grid_weights_ = weights_ * node_spacing_;
+  node_points_ = Eigen::VectorXd::LinSpaced(num_nodes, 0.0, length);
+  node_weights_ = weights_ * node_spacing_;
+  set_up_load_grid(tip_load_points);
   beam_rotary_inertia_ =
-      rho_a * (grid_weights_.array() * (radius + grid_points_.array()).square()).sum();
+      rho_a * (node_weights_.array() * (radius + node_points_.array()).square()).sum();
 
   // Node j = k + 2 carries coordinate k; m_j = ρA w_j Δx (docs/model.md (D35)).
-  beam_mass_ = rho_a * grid_weights_.tail(n);
+  beam_mass_ = rho_a * node_weights_.tail(n);
   mass_coupling_ = beam_mass_;
-  moment_coupling_ = beam_mass_.cwiseProduct((radius + grid_points_.tail(n).array()).matrix());
+  moment_coupling_ = beam_mass_.cwiseProduct((radius + node_points_.tail(n).array()).matrix());
 
   // EI w_j Δx D⁴ with the ghost-node rows of docs/model.md (D34).
   const double scale = ei / std::pow(node_spacing_, 4);
@@ -54,7 +60,7 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
   for (int k = 0; k < n; ++k) {
     for (int d = 0; d < 5; ++d) {
       auto& coefficient = stiffness_band_[k][d];
-      coefficient *= scale * grid_weights_[k + 1];
+      coefficient *= scale * node_weights_[k + 1];
       const int column = k - 2 + d;
       if (column >= 0 && column < n) stiffness_dense_(k, column) = coefficient;
     }
@@ -65,7 +71,7 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
     half_cell_tension_.resize(n + 1);
     for (int i = 0; i <= n; ++i)
       half_cell_tension_[i] = tension_function((i + 0.5) * node_spacing_);
-    centrifugal_row_scale_ = grid_weights_.tail(n) / (node_spacing_ * node_spacing_);
+    centrifugal_row_scale_ = node_weights_.tail(n) / (node_spacing_ * node_spacing_);
     centrifugal_stiffness_.resize(n, n);
     spin_tension_.resize(n, n);
     Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
@@ -78,15 +84,99 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
   finish_setup();
 }
 
-void FiniteDifferenceBeam::sample_on_grid(const Eigen::Ref<const Eigen::VectorXd>& coordinates,
-                                          Eigen::Ref<Eigen::VectorXd> grid_values) const {
-  grid_values[0] = 0.0;
-  grid_values.tail(num_coordinates_) = coordinates;
+// (D35a): the nodes, and with M tip points also x = L − s² for s = i√L/M, i = 1..M − 1
+// (uniform in s = √(L − x), clustered at the tip), merged in order of x. The weights integrate
+// ∫p dx = ∫ p 2s ds by the trapezoidal rule in s, which is second order in the spacing of s
+// even where the load falls like √(L − x) (Prandtl's tip loss, docs/model.md (D68)) and the
+// nodes' Simpson rule is only of order 1.5; on the last panel, next to the tip, the trapezoidal
+// rule in x, so that the tip node keeps a weight (its load enters its collocated equation).
+void FiniteDifferenceBeam::set_up_load_grid(int tip_points) {
+  const double length = parameters_.length;
+  if (tip_points == 0) {
+    grid_points_ = node_points_;
+    grid_weights_ = node_weights_;
+    return;
+  }
+  std::vector<double> points(node_points_.data(), node_points_.data() + num_nodes_);
+  const double root = std::sqrt(length);
+  for (int i = 1; i < tip_points; ++i) {
+    const double s = root * i / tip_points;
+    points.push_back(length - s * s);
+  }
+  std::sort(points.begin(), points.end());
+  // A tip point within 10⁻⁹ Δx of a node is that node.
+  const double merge = 1e-9 * node_spacing_;
+  points.erase(
+      std::unique(points.begin(), points.end(), [&](double a, double b) { return b - a < merge; }),
+      points.end());
+  const auto size = static_cast<Eigen::Index>(points.size());
+  grid_points_ = Eigen::Map<const Eigen::VectorXd>(points.data(), size);
+  grid_weights_ = Eigen::VectorXd::Zero(size);
+  for (Eigen::Index g = 0; g + 1 < size; ++g) {
+    const double a = grid_points_[g], b = grid_points_[g + 1];
+    if (g + 2 == size) {  // the tip panel: trapezoidal in x
+      grid_weights_[g] += 0.5 * (b - a);
+      grid_weights_[g + 1] += 0.5 * (b - a);
+      continue;
+    }
+    const double sa = std::sqrt(length - a), sb = std::sqrt(length - b);  // sa > sb
+    grid_weights_[g] += (sa - sb) * sa;                                   // ½ (sa − sb) · 2 sa
+    grid_weights_[g + 1] += (sa - sb) * sb;
+  }
+  // Where each grid point lies between the nodes, and which grid point each node is.
+  grid_left_node_.resize(size);
+  grid_fraction_.resize(size);
+  node_grid_index_.resize(num_coordinates_);
+  for (Eigen::Index g = 0; g < size; ++g) {
+    const double position = grid_points_[g] / node_spacing_;
+    int left = std::clamp(static_cast<int>(std::floor(position)), 0, num_nodes_ - 2);
+    double fraction = position - left;
+    if (fraction < 1e-9) fraction = 0.0;  // the node on the left itself
+    if (fraction > 1.0 - 1e-9) {          // the node on the right itself
+      ++left;
+      fraction = 0.0;
+    }
+    if (left > num_nodes_ - 2) {  // the tip node
+      left = num_nodes_ - 2;
+      fraction = 1.0;
+    }
+    grid_left_node_[g] = left;
+    grid_fraction_[g] = fraction;
+    if (fraction == 0.0 && left >= 1) node_grid_index_[left - 1] = static_cast<int>(g);
+    if (fraction == 1.0) node_grid_index_[left] = static_cast<int>(g);
+  }
+  node_load_scale_.resize(num_coordinates_);
+  for (int k = 0; k < num_coordinates_; ++k)
+    node_load_scale_[k] = node_weights_[k + 1] / grid_weights_[node_grid_index_[k]];
 }
 
+// (D35a): linear interpolation between the nodes (v_1 = 0), O(Δx²) like the stencil.
+void FiniteDifferenceBeam::sample_on_grid(const Eigen::Ref<const Eigen::VectorXd>& coordinates,
+                                          Eigen::Ref<Eigen::VectorXd> grid_values) const {
+  if (tip_load_points_ == 0) {
+    grid_values[0] = 0.0;
+    grid_values.tail(num_coordinates_) = coordinates;
+    return;
+  }
+  // Node j (0-based) holds coordinates[j − 1]; node 0 is clamped.
+  const auto nodal = [&](int node) { return node == 0 ? 0.0 : coordinates[node - 1]; };
+  for (Eigen::Index g = 0; g < grid_points_.size(); ++g) {
+    const int left = grid_left_node_[g];
+    const double f = grid_fraction_[g];
+    grid_values[g] = (1.0 - f) * nodal(left) + f * nodal(left + 1);
+  }
+}
+
+// (D35a): the equations stay collocated at the nodes, weighted by w_j Δx, whatever the grid:
+// the load at node j's grid point, its grid weight W_g exchanged for w_j Δx.
 void FiniteDifferenceBeam::project_from_grid(const Eigen::Ref<const Eigen::VectorXd>& grid_values,
                                              Eigen::Ref<Eigen::VectorXd> coordinates) const {
-  coordinates = grid_values.tail(num_coordinates_);
+  if (tip_load_points_ == 0) {
+    coordinates = grid_values.tail(num_coordinates_);
+    return;
+  }
+  for (int k = 0; k < num_coordinates_; ++k)
+    coordinates[k] = node_load_scale_[k] * grid_values[node_grid_index_[k]];
 }
 
 void FiniteDifferenceBeam::apply_stiffness(const Eigen::Ref<const Eigen::VectorXd>& coordinates,
@@ -120,7 +210,7 @@ void FiniteDifferenceBeam::apply_centrifugal_stiffness(
     const double next_flux = half_cell_tension_[k + 1] * difference;
     const double inner = k + 1 < n ? next_flux : 0.0;
     tension[k] = (flux - inner) * inverse_spacing;
-    result[k] = grid_weights_[k + 1] * inverse_spacing * inverse_spacing * (flux - next_flux);
+    result[k] = node_weights_[k + 1] * inverse_spacing * inverse_spacing * (flux - next_flux);
     flux = next_flux;
   }
 }
@@ -194,7 +284,7 @@ double FiniteDifferenceBeam::deflection_rate(const Eigen::Ref<const Eigen::Vecto
 Eigen::VectorXd FiniteDifferenceBeam::coordinates_from_shape(
     const std::function<double(double)>& shape) const {
   Eigen::VectorXd coordinates(num_coordinates_);
-  for (int k = 0; k < num_coordinates_; ++k) coordinates[k] = shape(grid_points_[k + 1]);
+  for (int k = 0; k < num_coordinates_; ++k) coordinates[k] = shape(node_points_[k + 1]);
   return coordinates;
 }
 
@@ -202,7 +292,7 @@ Eigen::VectorXd FiniteDifferenceBeam::generalized_load(
     const std::function<double(double)>& load) const {
   Eigen::VectorXd result(num_coordinates_);
   for (int k = 0; k < num_coordinates_; ++k) {
-    result[k] = grid_weights_[k + 1] * load(grid_points_[k + 1]);
+    result[k] = node_weights_[k + 1] * load(node_points_[k + 1]);
   }
   return result;
 }

@@ -17,6 +17,9 @@ struct DiscretizationOptions {
   DiscretizationMethod method = DiscretizationMethod::finite_difference;
   int nodes = 21;  ///< FD nodes N ≥ 5; for assumed modes, the output stations [-]
   int modes = 1;   ///< assumed modes n, 1..40 [-]
+  /// FD: M, the air loads also on M − 1 points clustered at the tip (D35a); 0 = on the nodes
+  /// only, the paper's. The assumed modes have their own Gauss grid (must stay 0) [-].
+  int tip_load_points = 0;
   AerodynamicsKind aerodynamics = AerodynamicsKind::flat_plate;  ///< the air-load model
   BladeElementOptions blade_element;   ///< for AerodynamicsKind::blade_element
   std::shared_ptr<const Polar> polar;  ///< its polar; null: the flat plate

@@ -21,13 +21,18 @@ class FiniteDifferenceBeam final : public HubBeamSystem {
   /// Past it the input is surely a typo: the stable step falls as 1/N², the cost of a step
   /// grows as N.
   static constexpr int kMaxNodes = 1001;
+  static constexpr int kMaxTipLoadPoints = 1000;
 
-  /// kMinNodes ≤ num_nodes ≤ kMaxNodes (InputError otherwise).
+  /// kMinNodes ≤ num_nodes ≤ kMaxNodes, 0 ≤ tip_load_points ≤ kMaxTipLoadPoints (InputError
+  /// otherwise). The air loads act on the nodes (tip_load_points = 0, the paper's) or on the
+  /// nodes and tip_load_points − 1 more points clustered at the tip (D35a).
   FiniteDifferenceBeam(const Parameters& parameters,
-                       std::shared_ptr<const AerodynamicModel> aerodynamics, int num_nodes);
+                       std::shared_ptr<const AerodynamicModel> aerodynamics, int num_nodes,
+                       int tip_load_points = 0);
 
   DiscretizationMethod method() const override { return DiscretizationMethod::finite_difference; }
   int num_nodes() const { return num_nodes_; }
+  int tip_load_points() const { return tip_load_points_; }
   double node_spacing() const { return node_spacing_; }                   ///< Δx [m]
   const Eigen::VectorXd& quadrature_weights() const { return weights_; }  ///< w_j [-]
 
@@ -35,7 +40,7 @@ class FiniteDifferenceBeam final : public HubBeamSystem {
   double deflection_rate(const Eigen::Ref<const Eigen::VectorXd>& state,
                          double station) const override;
   Eigen::VectorXd coordinates_from_shape(const std::function<double(double)>& shape) const override;
-  Eigen::VectorXd output_stations() const override { return grid_points_; }
+  Eigen::VectorXd output_stations() const override { return node_points_; }
   Eigen::VectorXd generalized_load(const std::function<double(double)>& load) const override;
 
  protected:
@@ -61,9 +66,21 @@ class FiniteDifferenceBeam final : public HubBeamSystem {
   double interpolate(const Eigen::Ref<const Eigen::VectorXd>& state, int offset,
                      double station) const;
 
+  void set_up_load_grid(int tip_points);
+
   int num_nodes_;
+  int tip_load_points_;
   double node_spacing_;
   Eigen::VectorXd weights_;
+  Eigen::VectorXd node_points_;   ///< x_j [m], j = 1..N
+  Eigen::VectorXd node_weights_;  ///< w_j Δx [m]
+  // With tip load points (D35a): grid point g lies at grid_fraction_[g] of the way from node
+  // grid_left_node_[g] (0-based) to the next; node j = k + 2 is grid point node_grid_index_[k],
+  // whose load is scaled by node_load_scale_[k] = w_j Δx / W_g.
+  std::vector<int> grid_left_node_;
+  std::vector<double> grid_fraction_;
+  std::vector<int> node_grid_index_;
+  Eigen::VectorXd node_load_scale_;
   /// Row k (node j = k+2) of EI w_j Δx D⁴: coefficients of c_{k−2}..c_{k+2}.
   std::vector<std::array<double, 5>> stiffness_band_;
   /// N((i + ½) Δx) [kg·m], i = 0..N−1, the last past the tip (D61); empty when unstiffened.
