@@ -186,6 +186,12 @@ const std::map<std::string, Generator>& generators() {
       if (r.chance(0.1)) return std::string(r.chance(0.5) ? "1" : "40");
       return std::to_string(r.integer(1, 8));
     };
+    g["discretization.tip_load_points"] = [](Random& r, const Values& v, const Shape&) {
+      // Finite differences only (the assumed modes refuse anything but 0).
+      if (is(v, "discretization.method", "assumed-modes") || !r.chance(0.3))
+        return std::string("0");
+      return std::to_string(r.integer(1, 60));
+    };
     g["initial.height"] = uniform(-1.0, 1.0);
     g["initial.climb_rate"] = uniform(-1.0, 1.0);
     g["initial.angle_deg"] = uniform(-180.0, 180.0);
