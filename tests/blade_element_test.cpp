@@ -211,6 +211,54 @@ TEST(BladeElement, WarmAndColdStartedEvaluationsAgree) {
   }
 }
 
+// One workspace walked along a trajectory x_k = x_0 + k h ẋ(x_0) (h = 75 µs, as the stages of a
+// time step differ: the BEMT's predicted start and one Newton step are accepted) broken by
+// jumps that change the stations' inflow angles (climb rate, spin, beam velocities: a state
+// scaled as a whole would not, φ is homogeneous of degree 0 in U_t, U_p): at every point the
+// derivative and the Jacobian equal those of a fresh workspace (cold starts) to 1e-12 relative,
+// whatever the history.
+TEST(BladeElement, AWarmWorkspaceAlongAJumpyTrajectoryGivesTheColdAnswers) {
+  for (const auto inflow : {InflowKind::uniform, InflowKind::bem}) {
+    for (const auto method : kDiscretizationMethods) {
+      Parameters p;
+      const auto system = make_discretization(
+          p, blade_element_options(inflow, method,
+                                   method == DiscretizationMethod::finite_difference ? 21 : 1));
+      const int n = system->num_states();
+      Eigen::VectorXd u(2);
+      u << 0.0, 2.0;
+      const auto walked = system->make_workspace();
+      Eigen::VectorXd x = moving_state(*system, 0.8, 85.0);
+      Eigen::VectorXd x_dot(n), cold(n), warm(n);
+      Eigen::MatrixXd cold_jacobian(n, n), warm_jacobian(n, n);
+      std::mt19937 random(11);
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      for (int leg = 0; leg < 6; ++leg) {
+        system->derivative(x, u, x_dot, *system->make_workspace());
+        for (int k = 0; k < 12; ++k) {
+          const Eigen::VectorXd y = x + (k * 75e-6) * x_dot;
+          system->derivative(y, u, cold, *system->make_workspace());
+          system->derivative(y, u, warm, *walked);
+          EXPECT_LE((warm - cold).cwiseAbs().maxCoeff(), 1e-12 * cold.cwiseAbs().maxCoeff())
+              << to_string(inflow) << " " << to_string(method) << " leg " << leg << " " << k;
+          if (k % 4 == 1) {
+            system->state_jacobian(y, u, cold_jacobian, *system->make_workspace());
+            system->state_jacobian(y, u, warm_jacobian, *walked);
+            EXPECT_LE((warm_jacobian - cold_jacobian).cwiseAbs().maxCoeff(),
+                      1e-12 * cold_jacobian.cwiseAbs().maxCoeff())
+                << to_string(inflow) << " " << to_string(method) << " leg " << leg << " " << k;
+          }
+        }
+        // The jump: another climb rate and spin, the beam's velocities shaken.
+        x[state_index::kClimbRate] = (leg % 2 == 0 ? -1.5 : 2.5) + 0.3 * leg;
+        x[state_index::kAngularVelocity] *= leg % 3 == 0 ? 0.7 : 1.2;
+        for (int c = 0; c < system->num_beam_coordinates(); ++c)
+          x[state_index::beam_velocity(c)] *= 1.0 + 0.5 * unit(random);
+      }
+    }
+  }
+}
+
 // A table polar with the error policy covers ±3°; the rotor, too slow to carry its weight at
 // 2° pitch and without torque, sinks, and the sinking tilts the wind until α_e = 2° − φ passes
 // 3° at the root. The run stops with a RunError that names the simulated time, the station and

@@ -802,6 +802,78 @@ TEST(Bemt, WarmStartsGiveTheColdStartsAngle) {
   }
 }
 
+// The time loop's solve (solve_bemt_inflow_angle with an InflowStart): a station walked along
+// a path of small steps (a time step's stages: U_t and V_c change by ~1e-4 relative, where the
+// predictor's one Newton step is accepted by its error bound) broken by large jumps (speed
+// doubled, climb reversed, pitch changed: the bound refuses the step and the bracketed solve
+// takes over). Every answer must be the root to the tolerance, checked against a solve to
+// 1e-15 rad from no start, and G must vanish there; both paths must have been taken. With a
+// table polar (not smooth) the fast path is never taken.
+TEST(Bemt, PredictedStartsAgreeWithTheRootAlongAPathWithJumps) {
+  const LinearPolar polar(5.73, 0.0, 0.01, 0.0, 1.0);
+  const TablePolar table(std::vector<double>{-20.0 * kDegree, 0.0, 20.0 * kDegree},
+                         std::vector<double>{-2.0, 0.0, 2.0}, std::vector<double>{0.03, 0.01, 0.03},
+                         OutOfRangePolicy::clamp);
+  BemtOptions options;
+  options.angle_tolerance = 1e-13;  // the blade element's
+  BemtOptions reference_options;
+  reference_options.angle_tolerance = 1e-15;
+  for (const Polar* p : {static_cast<const Polar*>(&polar), static_cast<const Polar*>(&table)}) {
+    for (const double r_bar : {0.15, 0.6, 0.97, 1.0 - 1e-10}) {
+      InflowStart start;
+      int fast = 0, slower = 0;
+      for (int k = 0; k < 400; ++k) {
+        // Smooth drift with a jump every 50 steps.
+        const int leg = k / 50;
+        const double t = 1e-4 * (k % 50);
+        BemtSection s = section_at(r_bar, (leg % 3 == 2 ? 4.0 : 10.0) * kDegree,
+                                   (leg % 2 == 0 ? 1.0 : -0.5) * (1.0 + std::sin(30.0 * t)));
+        s.tangential_speed *= (leg % 4 == 3 ? 2.0 : 1.0) * (1.0 + t);
+        const BemtAngle warm = solve_bemt_inflow_angle(s, *p, options, start);
+        const BemtAngle reference = solve_bemt_inflow_angle(s, *p, reference_options);
+        EXPECT_NEAR(warm.inflow_angle, reference.inflow_angle, options.angle_tolerance + 1e-15)
+            << p->name() << " " << r_bar << " " << k;
+        const BemtResidual g = bemt_residual_partials(s, *p, options, warm.inflow_angle);
+        EXPECT_LE(std::abs(g.value), 2.0 * options.angle_tolerance * std::abs(g.by_angle))
+            << p->name() << " " << r_bar << " " << k;
+        EXPECT_EQ(start.inflow_angle, warm.inflow_angle);
+        if (warm.fast) EXPECT_LE(warm.evaluations, 3);
+        (warm.fast && warm.evaluations == 1 ? fast : slower)++;
+      }
+      if (p == &polar) {
+        // The small steps take one evaluation, the 7 jumps more (the bound refuses the first
+        // step); at the tip, with its large curvature, a second step is the rule.
+        EXPECT_GE(slower, 7) << r_bar;
+        if (r_bar < 0.99) EXPECT_GE(fast, 350) << r_bar;
+      } else {
+        EXPECT_EQ(fast, 0) << r_bar;
+      }
+    }
+  }
+}
+
+// The section values a solve hands on for the loads (sin φ, cos φ and the polar at θ − φ,
+// carried across the last Newton step) are those at φ itself, to round-off.
+TEST(Bemt, CarriedSectionValuesAreThoseAtTheAngle) {
+  const LinearPolar polar(5.73, 0.0, 0.01, 0.0, 1.0);
+  for (const double climb_speed : {0.0, 3.0, -2.0}) {
+    for (const double r_bar : {0.2, 0.6, 0.97}) {
+      BemtSection s = section_at(r_bar, 10.0 * kDegree, climb_speed);
+      InflowStart start;
+      for (int k = 0; k < 3; ++k) {
+        s.tangential_speed *= 1.0 + 1e-5;  // k = 0 cold, then the fast path
+        const BemtAngle a = solve_bemt_inflow_angle(s, polar, BemtOptions{}, start);
+        ASSERT_TRUE(a.has_section_values);
+        const PolarCoefficients c = polar.coefficients(s.pitch - a.inflow_angle);
+        EXPECT_NEAR(a.sin_inflow_angle, std::sin(a.inflow_angle), 1e-15);
+        EXPECT_NEAR(a.cos_inflow_angle, std::cos(a.inflow_angle), 1e-15);
+        EXPECT_NEAR(a.coefficients.lift, c.lift, 1e-14);
+        EXPECT_NEAR(a.coefficients.drag, c.drag, 1e-14);
+      }
+    }
+  }
+}
+
 TEST(Bemt, RefusesInvalidInput) {
   const LinearPolar polar(2.0 * kPi, 0.0, 0.01);
   const BemtSection good = section_at(0.5, 8.0 * kDegree);

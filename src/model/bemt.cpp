@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -15,6 +16,7 @@ namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string format_number(double value) {
   char buffer[32];
@@ -79,8 +81,9 @@ void validate(const BemtSection& s, const BemtOptions& options) {
   if (options.max_evaluations < 1) fail("max_evaluations must be >= 1");
   // F_tip is smallest at |sin φ| = 1; zero there means zero everywhere near φ = ±90°.
   // F(sin φ = 1) > 0 exactly when its exponent is (prandtl_factor), without the asin.
-  if (options.tip_loss && !(s.radius < s.rotor_radius &&
-                            0.5 * s.num_blades * (s.rotor_radius - s.radius) / s.radius > 0.0)) {
+  // (With r_s > 0 and N_b ≥ 1 normal numbers, (N_b/2)(R − r_s)/r_s > 0 exactly when R > r_s:
+  // R − r_s ≥ ulp(r_s)/2 cannot underflow to 0 in the quotient.)
+  if (options.tip_loss && !(s.radius < s.rotor_radius)) {
     fail("station r_s = " + format_number(s.radius) +
          " m is at the tip (R = " + format_number(s.rotor_radius) +
          " m), where the tip-loss factor F = 0 (the thrust vanishes there in the limit, the "
@@ -99,6 +102,14 @@ void validate(const BemtSection& s, const BemtOptions& options) {
   }
 }
 
+// One residual evaluation and what the loads need from it (sin φ, cos φ, the polar at θ − φ).
+struct Evaluation {
+  BemtResidual residual;
+  double sin_phi = 0.0;
+  double cos_phi = 1.0;
+  PolarCoefficients coefficients;
+};
+
 // The annulus residual G(φ) of bemt.hpp and its partial derivatives, at one inflow angle.
 class AnnulusResidual {
  public:
@@ -106,12 +117,17 @@ class AnnulusResidual {
       : s_(section),
         polar_(polar),
         options_(options),
+        // ∂((dT/dr) cos²φ)/∂U_t = 2 N_b ½ρ c U_t C_n [N·s/m²] per unit C_n
+        thrust_per_normal_by_speed_(section.num_blades * section.air_density * section.chord *
+                                    section.tangential_speed),
         // (dT/dr) cos²φ = N_b ½ρ c U_t² C_n [N/m] per unit C_n
-        thrust_per_normal_coefficient_(section.num_blades * 0.5 * section.air_density *
-                                       section.chord * section.tangential_speed *
+        thrust_per_normal_coefficient_(0.5 * thrust_per_normal_by_speed_ *
                                        section.tangential_speed),
-        tip_exponent_(0.5 * section.num_blades * (section.rotor_radius - section.radius) /
-                      section.radius),
+        inverse_density_radius_(1.0 / (section.air_density * section.radius)),
+        // the momentum "loading" per unit thrust without F: 1/(2ρ · 2π r_s) [m/kg]
+        loading_per_thrust_((0.25 / std::numbers::pi) * inverse_density_radius_),
+        tip_exponent_(0.5 * section.num_blades * (section.rotor_radius - section.radius) *
+                      section.air_density * inverse_density_radius_),
         root_exponent_(options.root_loss
                            ? 0.5 * section.num_blades * (section.radius - options.root_radius) /
                                  options.root_radius
@@ -121,21 +137,30 @@ class AnnulusResidual {
   // dearest part of it).
   PrandtlFactor loss_factor(double sin_phi, double cos_phi) const {
     PrandtlFactor factor{1.0, 0.0};
-    const double abs_sin = std::abs(sin_phi);
-    const double cot = cos_phi / sin_phi;
-    if (options_.tip_loss) factor = prandtl_factor(tip_exponent_ / abs_sin, cot);
+    const double inverse_sin = 1.0 / sin_phi;
+    const double inverse_abs_sin = std::abs(inverse_sin);
+    const double cot = cos_phi * inverse_sin;
+    if (options_.tip_loss) factor = prandtl_factor(tip_exponent_ * inverse_abs_sin, cot);
     if (options_.root_loss) {
-      const PrandtlFactor root = prandtl_factor(root_exponent_ / abs_sin, cot);
+      const PrandtlFactor root = prandtl_factor(root_exponent_ * inverse_abs_sin, cot);
       factor = {factor.value * root.value,
                 factor.by_angle * root.value + factor.value * root.by_angle};
     }
     return factor;
   }
 
-  BemtResidual at(double phi) const {
-    const double sin_phi = std::sin(phi);
-    const double cos_phi = std::cos(phi);
-    const PolarCoefficients c = polar_.coefficients(s_.pitch - phi);
+  Evaluation evaluate(double phi) const {
+    Evaluation e;
+    evaluate(phi, e.residual, e.sin_phi, e.cos_phi, e.coefficients);
+    return e;
+  }
+  // The same into the caller's fields (the fast path writes its answer in place: copying a
+  // struct just written field by field costs store-forwarding stalls).
+  void evaluate(double phi, BemtResidual& r, double& sin_out, double& cos_out,
+                PolarCoefficients& c) const {
+    const double sin_phi = sin_out = std::sin(phi);
+    const double cos_phi = cos_out = std::cos(phi);
+    c = polar_.coefficients(s_.pitch - phi);
     const PrandtlFactor factor = loss_factor(sin_phi, cos_phi);
     const double normal = c.lift * cos_phi - c.drag * sin_phi;  // C_n
     // dC_n/dφ with dα_e/dφ = −1
@@ -143,35 +168,101 @@ class AnnulusResidual {
         -c.lift_slope * cos_phi - c.lift * sin_phi + c.drag_slope * sin_phi - c.drag * cos_phi;
     // The annulus' momentum relation is the disc's with the thrust per unit radius dT/dr and
     // the area per unit radius 2π r_s F; both thrust and climb speed scaled by cos φ (cos²φ
-    // on the loading) so that W² = U_t²/cos²φ never appears.
+    // on the loading) so that W² = U_t²/cos²φ never appears. ρ, r_s > 0 and F > 0 inside the
+    // tip (validate), so the loading needs none of momentum_inflow's input checks.
     const double scaled_thrust = thrust_per_normal_coefficient_ * normal;  // (dT/dr) cos²φ [N/m]
-    const MomentumInflow m =
-        momentum_inflow(scaled_thrust, s_.climb_speed * cos_phi, s_.air_density,
-                        2.0 * std::numbers::pi * s_.radius * factor.value);  // v_i cos φ [m/s]
-    BemtResidual r;
+    const double inverse_factor = 1.0 / factor.value;
+    const double loading_per_thrust = loading_per_thrust_ * inverse_factor;  // 1/(2ρ 2π r_s F)
+    MomentumInflow m = momentum_inflow_of_loading(scaled_thrust * loading_per_thrust,
+                                                  s_.climb_speed * cos_phi);  // v_i cos φ [m/s]
+    m.by_thrust *= loading_per_thrust;
     r.loss_factor = factor.value;
     r.value = s_.tangential_speed * sin_phi - s_.climb_speed * cos_phi - m.induced_velocity;
     // ∂v/∂A = −(∂v/∂T) T/A for the loading T/(2ρA), and ∂A/∂φ / A = F'/F.
     const double thrust_by_angle =
         thrust_per_normal_coefficient_ * normal_by_angle -
-        (factor.by_angle != 0.0 ? scaled_thrust * factor.by_angle / factor.value : 0.0);
+        (factor.by_angle != 0.0 ? scaled_thrust * factor.by_angle * inverse_factor : 0.0);
     r.by_angle = s_.tangential_speed * cos_phi + s_.climb_speed * sin_phi -
                  (m.by_thrust * thrust_by_angle - m.by_climb_speed * s_.climb_speed * sin_phi);
-    r.by_tangential_speed = sin_phi - m.by_thrust * 2.0 * scaled_thrust / s_.tangential_speed;
+    r.by_tangential_speed = sin_phi - m.by_thrust * thrust_per_normal_by_speed_ * normal;
     r.by_climb_speed = -cos_phi * (1.0 + m.by_climb_speed);
-    return r;
   }
 
+  BemtResidual at(double phi) const { return evaluate(phi).residual; }
   double operator()(double phi) const { return at(phi).value; }
 
  private:
   const BemtSection& s_;
   const Polar& polar_;
   const BemtOptions& options_;
+  double thrust_per_normal_by_speed_;
   double thrust_per_normal_coefficient_;
-  double tip_exponent_;   // (N_b/2)(R − r_s)/r_s [-]
-  double root_exponent_;  // (N_b/2)(r_s − R_root)/R_root [-]
+  double inverse_density_radius_;  ///< 1/(ρ r_s) [m²/kg]
+  double loading_per_thrust_;      ///< 1/(2ρ · 2π r_s) [m/kg]
+  double tip_exponent_;            ///< (N_b/2)(R − r_s)/r_s [-]
+  double root_exponent_;           ///< (N_b/2)(r_s − R_root)/R_root [-]
 };
+
+// The fast path's acceptance (bemt.hpp): after one Newton step δ from x, the error is
+// |G_φφ(ξ)/(2 G_φ(x))| δ² for some ξ between x and the root. K, the curvature estimated from
+// the slopes of the last two evaluations (at most a time step's change of φ apart, about
+// 1e-5 rad, so it is G_φφ's value within that of x), is taken at least kCurvatureFloor (the
+// G_φφ/G_φ of U_t sin φ alone is tan φ; the momentum term's √ adds O(1) near zero thrust)
+// and kCurvatureSafety times over: a step is accepted when kCurvatureSafety K δ² ≤ the
+// tolerance, i.e. |δ| ≲ 1.6e-7 rad at 1e-13 rad. Slopes closer than kCurvatureInterval give
+// no estimate (their difference would be round-off).
+constexpr double kCurvatureSafety = 4.0;
+constexpr double kCurvatureFloor = 1.0;       // [1/rad]
+constexpr double kCurvatureInterval = 1e-12;  // [rad]
+constexpr int kFastSteps = 3;                 // Newton steps before the bracketed solve
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// |ΔG_φ/Δφ| / (2|G_φ|) between (a0, s0) and (a1, s1) [1/rad], NaN when they are too close.
+double curvature_between(double a0, double s0, double a1, double s1) {
+  const double d = a1 - a0;
+  if (!(std::abs(d) > kCurvatureInterval) || !std::isfinite(s0)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return std::abs(s1 - s0) / (2.0 * std::abs(d * s1));
+}
+
+// The answer of a solve whose last evaluation was at x and whose root is x + step: that
+// evaluation's sin, cos and coefficients (in `angle`) carried across the step.
+void carry_section_values(double step, BemtAngle& angle) {
+  const double half_square = 0.5 * step * step;
+  const double sin_phi = angle.sin_inflow_angle, cos_phi = angle.cos_inflow_angle;
+  angle.sin_inflow_angle = sin_phi * (1.0 - half_square) + cos_phi * step;
+  angle.cos_inflow_angle = cos_phi * (1.0 - half_square) - sin_phi * step;
+  PolarCoefficients& c = angle.coefficients;  // α_e = θ − φ moves by −step
+  c.lift -= c.lift_slope * step;
+  c.drag -= c.drag_slope * step;
+  angle.has_section_values = true;
+}
+
+// Records a solve in the station's start: the answer, its speeds, its sensitivities from the
+// last evaluation's partials, that evaluation's slope and the curvature.
+void remember(const BemtSection& section, double phi, const BemtResidual* last, double last_angle,
+              double curvature, InflowStart& start) {
+  start.inflow_angle = phi;
+  start.tangential_speed = section.tangential_speed;
+  start.climb_speed = section.climb_speed;
+  const double slope = last ? last->by_angle : 0.0;
+  if (last && std::isfinite(slope) && slope != 0.0) {
+    const double inverse_slope = 1.0 / slope;
+    start.angle_by_tangential_speed = -last->by_tangential_speed * inverse_slope;
+    start.angle_by_climb_speed = -last->by_climb_speed * inverse_slope;
+    start.slope_angle = last_angle;
+    start.slope = slope;
+  } else {
+    start.angle_by_tangential_speed = start.angle_by_climb_speed = 0.0;
+    start.slope_angle = start.slope = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (std::isfinite(curvature)) start.curvature = curvature;
+}
+
+// The bracketed safeguarded Newton solve from `guess` (NaN: the closed form), after validate.
+BemtAngle solve_bracketed(const BemtSection& section, const Polar& polar,
+                          const BemtOptions& options, double guess, InflowStart* start);
 
 }  // namespace
 
@@ -202,8 +293,65 @@ BemtResidual bemt_residual_partials(const BemtSection& section, const Polar& pol
 }
 
 BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
-                                  const BemtOptions& options, double guess) {
+                                  const BemtOptions& options, InflowStart& start) {
   validate(section, options);
+  if (!std::isfinite(start.inflow_angle)) {
+    return solve_bracketed(section, polar, options, std::numeric_limits<double>::quiet_NaN(),
+                           &start);
+  }
+  // The first-order prediction from the last solve (bemt.hpp).
+  const double predicted =
+      start.inflow_angle +
+      start.angle_by_tangential_speed * (section.tangential_speed - start.tangential_speed) +
+      start.angle_by_climb_speed * (section.climb_speed - start.climb_speed);
+  if (!(polar.smooth() && std::abs(predicted) < kHalfPi)) {
+    return solve_bracketed(section, polar, options, predicted, &start);
+  }
+  const AnnulusResidual residual(section, polar, options);
+  const double tolerance = options.angle_tolerance;
+  BemtAngle angle;
+  // Newton steps from the prediction, each accepted by the error bound; the curvature is the
+  // largest estimate seen (the stored one, then each pair of slopes along the way). A second
+  // step, whose start is within K δ₁² of the root, is nearly always accepted (the station at
+  // the tip, with K ≈ 10⁴/rad). A step that does not halve goes to the bracketed solve.
+  double x = predicted, last_angle = start.slope_angle, last_slope = start.slope;
+  double curvature = start.curvature, previous_step = kInfinity;
+  for (int evaluations = 1; evaluations <= kFastSteps; ++evaluations) {
+    residual.evaluate(x, angle.partials, angle.sin_inflow_angle, angle.cos_inflow_angle,
+                      angle.coefficients);
+    const double slope = angle.partials.by_angle;
+    const double step = -angle.partials.value / slope;
+    const double estimate = curvature_between(last_angle, last_slope, x, slope);
+    if (std::isfinite(estimate)) {
+      curvature = std::isfinite(curvature) ? std::max(curvature, estimate) : estimate;
+    }
+    if (!std::isfinite(step) || std::abs(step) > 0.5 * previous_step) break;
+    const double bound = std::max(std::isfinite(curvature) ? curvature : 0.0, kCurvatureFloor);
+    if (std::abs(step) <= tolerance ||
+        (std::isfinite(curvature) && kCurvatureSafety * bound * step * step <= tolerance)) {
+      angle.inflow_angle = x + step;
+      angle.evaluations = evaluations;
+      angle.has_partials = std::abs(step) <= tolerance;
+      angle.fast = true;
+      carry_section_values(step, angle);
+      remember(section, angle.inflow_angle, &angle.partials, x,
+               std::isfinite(estimate) ? estimate : curvature, start);
+      return angle;
+    }
+    last_angle = x;
+    last_slope = slope;
+    previous_step = std::abs(step);
+    if (!(std::abs(x + step) < kHalfPi)) break;
+    x += step;
+  }
+  // Not accepted: the bracketed solve from the last Newton iterate.
+  return solve_bracketed(section, polar, options, x, &start);
+}
+
+namespace {
+
+BemtAngle solve_bracketed(const BemtSection& section, const Polar& polar,
+                          const BemtOptions& options, double guess, InflowStart* start) {
   const AnnulusResidual residual(section, polar, options);
 
   // φ_0: the inflow angle without induced velocity; the element's thrust there picks the side:
@@ -228,7 +376,12 @@ BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar
   const double cos_zero = section.tangential_speed / speed, sin_zero = section.climb_speed / speed;
   const PolarCoefficients at_zero = polar.coefficients(section.pitch - phi_zero);
   const double normal_at_zero = at_zero.lift * cos_zero - at_zero.drag * sin_zero;
-  if (normal_at_zero == 0.0) return {phi_zero, 0};  // no thrust, no inflow: G(φ_0) = 0
+  if (normal_at_zero == 0.0) {  // no thrust, no inflow: G(φ_0) = 0
+    if (start) remember(section, phi_zero, nullptr, 0.0, kNaN, *start);
+    BemtAngle angle;
+    angle.inflow_angle = phi_zero;
+    return angle;
+  }
 
   // The bracket [φ_0, far end], G(φ_0) < 0 when the element lifts at φ_0. At φ = ±90° the
   // sign of G is ±1 when C_D ≥ 0 there (bemt.hpp); a clipped end is evaluated if the Newton
@@ -261,18 +414,46 @@ BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar
     guess = phi_zero + y;
   }
   guess = std::clamp(guess, low, high);
-  BemtResidual last;
+  Evaluation last;
+  double last_angle = kNaN, previous_angle = kNaN, previous_slope = kNaN;
   const NewtonRootResult found = find_root_newton(
       [&](double phi, double& slope) {
-        last = residual.at(phi);
-        slope = last.by_angle;
-        return last.value;
+        previous_angle = last_angle;
+        previous_slope = last.residual.by_angle;
+        last = residual.evaluate(phi);
+        last_angle = phi;
+        slope = last.residual.by_angle;
+        return last.residual.value;
       },
       guess, low, high, -1.0, 1.0, options.angle_tolerance, options.max_evaluations, no_bracket);
   // The last iterate's partials stand for φ's when it is within the tolerance of φ (a warm
   // start at the answer: the Jacobian after the derivative at the same state).
-  return {found.root, found.evaluations, last,
-          std::isfinite(found.last_point) && std::abs(found.step) <= options.angle_tolerance};
+  BemtAngle angle;
+  angle.inflow_angle = found.root;
+  angle.evaluations = found.evaluations;
+  angle.partials = last.residual;
+  angle.has_partials =
+      std::isfinite(found.last_point) && std::abs(found.step) <= options.angle_tolerance;
+  if (std::isfinite(found.last_point)) {
+    angle.sin_inflow_angle = last.sin_phi;
+    angle.cos_inflow_angle = last.cos_phi;
+    angle.coefficients = last.coefficients;
+    carry_section_values(found.step, angle);
+  }
+  if (start) {
+    remember(section, found.root, &last.residual, last_angle,
+             curvature_between(previous_angle, previous_slope, last_angle, last.residual.by_angle),
+             *start);
+  }
+  return angle;
+}
+
+}  // namespace
+
+BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
+                                  const BemtOptions& options, double guess) {
+  validate(section, options);
+  return solve_bracketed(section, polar, options, guess, nullptr);
 }
 
 BemtSolution solve_bemt_section(const BemtSection& section, const Polar& polar,

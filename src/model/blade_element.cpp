@@ -76,7 +76,10 @@ SectionLoads BladeElementAerodynamics::element(double x, double tangential, doub
                                                StationState* state) const {
   const double k = 0.5 * air_density_ * chord_;
   const double pitch = section_pitch(x);
-  const double speed = std::hypot(tangential, wind);  // W [m/s]
+  // W [m/s]: √ instead of hypot (one ulp apart), hypot where the squares could under- or
+  // overflow.
+  double speed = std::sqrt(tangential * tangential + wind * wind);
+  if (!(speed > 1e-150 && speed < 1e150)) speed = std::hypot(tangential, wind);
   SectionLoads loads;
   if (options_.zero_inflow_angle) {
     // φ = 0: f_z = ½ρcW² C_L(θ), f_t = ½ρcW² C_D(θ), as the paper's (D15).
@@ -95,7 +98,11 @@ SectionLoads BladeElementAerodynamics::element(double x, double tangential, doub
     if (state) *state = {0.0, 0.0, pitch, c.lift, c.drag, 1.0, loads};
     return loads;
   }
-  const double phi = speed > 0.0 ? std::atan2(wind, tangential) : 0.0;
+  // φ = atan(w/U_t) for the turning rotor (cheaper than atan2, equal to round-off), atan2
+  // where U_t ≤ 0.
+  const double phi = tangential > 0.0 ? std::atan(wind / tangential)
+                     : speed > 0.0    ? std::atan2(wind, tangential)
+                                      : 0.0;
   const PolarCoefficients c = polar_->coefficients(pitch - phi);
   loads.lift = k * speed * (c.lift * tangential - c.drag * wind);
   loads.drag = k * speed * (c.lift * wind + c.drag * tangential);
@@ -151,23 +158,25 @@ BemtOptions BladeElementAerodynamics::bemt_options(const BemtSection& section) c
 }
 
 // The inflow angle of station x by BEMT (D68), from the warm start, which is updated.
-double BladeElementAerodynamics::bemt_angle(double x, double tangential, double vertical,
-                                            double& warm_start, BemtResidual* partials) const {
+BemtAngle BladeElementAerodynamics::bemt_angle(double x, double tangential, double vertical,
+                                               InflowStart& warm_start) const {
   const BemtSection section = bemt_section(x, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
   bemt.angle_tolerance = 1e-13;
-  const BemtAngle solved = solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
-  warm_start = solved.inflow_angle;
-  if (partials) *partials = solved.has_partials ? solved.partials : BemtResidual{};
-  return solved.inflow_angle;
+  return solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
 }
 
 // (D65)–(D66) at the inflow angle φ: W = U_t/cos φ, so f_z = ½ρc (U_t/cos φ)² (C_L cos φ −
 // C_D sin φ) and f_t likewise (element() with w = U_t tan φ, without the tan and atan2).
 SectionLoads BladeElementAerodynamics::element_at_angle(double x, double tangential,
                                                         double phi) const {
-  const double sin_phi = std::sin(phi), cos_phi = std::cos(phi);
-  const PolarCoefficients c = polar_->coefficients(section_pitch(x) - phi);
+  return element_at_angle(tangential, std::sin(phi), std::cos(phi),
+                          polar_->coefficients(section_pitch(x) - phi));
+}
+
+SectionLoads BladeElementAerodynamics::element_at_angle(double tangential, double sin_phi,
+                                                        double cos_phi,
+                                                        const PolarCoefficients& c) const {
   const double q = 0.5 * air_density_ * chord_ * tangential * tangential / (cos_phi * cos_phi);
   SectionLoads loads;
   loads.lift = q * (c.lift * cos_phi - c.drag * sin_phi);
@@ -197,19 +206,24 @@ BladeElementAerodynamics::StationState BladeElementAerodynamics::station(double 
 }
 
 SectionLoads BladeElementAerodynamics::loads(double x, double tangential, double vertical) const {
-  double cold = std::numeric_limits<double>::quiet_NaN();
+  InflowStart cold;
   return station_loads(x, tangential, vertical, cold);
 }
 
 SectionLoads BladeElementAerodynamics::station_loads(double x, double tangential, double vertical,
-                                                     double& warm_start) const {
+                                                     InflowStart& warm_start) const {
   try {
     if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
       return element(x, tangential, vertical, nullptr, nullptr);
     }
-    const double phi = bemt_angle(x, tangential, vertical, warm_start);
+    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start);
+    const double phi = angle.inflow_angle;
     if (options_.zero_inflow_angle) {
       return element(x, tangential, tangential * std::tan(phi), nullptr, nullptr);
+    }
+    if (angle.has_section_values) {
+      return element_at_angle(tangential, angle.sin_inflow_angle, angle.cos_inflow_angle,
+                              angle.coefficients);
     }
     return element_at_angle(x, tangential, phi);
   } catch (const RunError& error) {
@@ -219,7 +233,7 @@ SectionLoads BladeElementAerodynamics::station_loads(double x, double tangential
 
 SectionLoadDerivatives BladeElementAerodynamics::load_derivatives(double x, double tangential,
                                                                   double vertical) const {
-  double cold = std::numeric_limits<double>::quiet_NaN();
+  InflowStart cold;
   return station_load_derivatives(x, tangential, vertical, cold);
 }
 
@@ -228,24 +242,27 @@ SectionLoadDerivatives BladeElementAerodynamics::load_derivatives(double x, doub
 // the annulus residual G(φ; U_t, U_p) = 0 (bemt.hpp): ∂φ/∂U = −G_U/G_φ, with the analytic
 // partials of G (bemt_residual_partials).
 SectionLoadDerivatives BladeElementAerodynamics::station_load_derivatives(
-    double x, double tangential, double vertical, double& warm_start) const {
+    double x, double tangential, double vertical, InflowStart& warm_start) const {
   SectionLoadDerivatives d;
   double phi = 0.0;
-  BemtResidual g;  // G's partials at (or within the last Newton step of) φ
+  BemtResidual g;  // G's partials at (or within the tolerance of) φ
   g.by_angle = 0.0;
   try {
     if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
       element(x, tangential, vertical, &d, nullptr);
       return d;
     }
-    phi = bemt_angle(x, tangential, vertical, warm_start, &g);
+    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start);
+    phi = angle.inflow_angle;
+    if (angle.has_partials) g = angle.partials;
   } catch (const RunError& error) {
     rethrow_at_station(error, x, hub_radius_ + x);
   }
   const double tan_phi = std::tan(phi);
   element(x, tangential, tangential * tan_phi, &d, nullptr);
   if (g.by_angle == 0.0) {
-    // No Newton iterate (φ_0 exact, or the Brent fallback): the partials at φ itself.
+    // The last iterate more than the tolerance from φ (a Newton step accepted by its error
+    // bound), or none (φ_0 exact, the Brent fallback): the partials at φ itself.
     const BemtSection section = bemt_section(x, tangential, vertical);
     g = bemt_residual_partials(section, *polar_, bemt_options(section), phi);
   }

@@ -45,7 +45,7 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
           &grid_drag_dp, &grid_normal_dt, &grid_normal_dp, &grid_tangential, &grid_vertical}) {
       v->setZero(grid_size);
     }
-    grid_inflow_angle.setConstant(grid_size, std::numeric_limits<double>::quiet_NaN());
+    grid_inflow_start.resize(static_cast<std::size_t>(grid_size));
     grid_loads.resize(static_cast<std::size_t>(grid_size));
     grid_loads_by_inflow.resize(static_cast<std::size_t>(grid_size));
     for (auto* v : {&coordinates, &stiffness, &rhs, &unit, &jacobian_coordinates,
@@ -70,11 +70,12 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
   Eigen::VectorXd grid_tangential, grid_vertical;
   /// The last uniform inflow (docs/model.md (D70)), for the Jacobian's inflow term
   UniformInflow inflow;
-  /// Warm starts of the inflow solves (D70), (D72): the last evaluation's uniform v_i [m/s] and
-  /// BEMT inflow angle φ per grid station [rad] (NaN: none yet, a cold start). The answers do
-  /// not depend on them beyond the solvers' tolerances (tests/blade_element_test.cpp).
+  /// Warm starts of the inflow solves (D70), (D72): the last evaluation's uniform v_i [m/s] (NaN:
+  /// none yet, a cold start) and per grid station the BEMT's last φ with its speeds and
+  /// sensitivities (inflow_start.hpp). The answers do not depend on them beyond the solvers'
+  /// tolerances (tests/blade_element_test.cpp).
   double inflow_start = std::numeric_limits<double>::quiet_NaN();
-  Eigen::VectorXd grid_inflow_angle;
+  std::vector<InflowStart> grid_inflow_start;
   /// The uniform inflow solve's per-station loads at v_i and their ∂/∂v_i (no second pass)
   std::vector<SectionLoads> grid_loads, grid_loads_by_inflow;
   /// ∂b/∂v_i at the state, for the Jacobian's inflow term (D71) [N·s/m]
@@ -171,7 +172,7 @@ std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace&
         loads_given ? workspace.grid_loads[static_cast<std::size_t>(g)]
                     : aerodynamics_->station_loads(grid_points_[g], workspace.grid_tangential[g],
                                                    workspace.grid_vertical[g] + inflow,
-                                                   workspace.grid_inflow_angle[g]);
+                                                   workspace.grid_inflow_start[g]);
     lift_total += grid_weights_[g] * loads.lift;
     drag_moment += grid_weights_[g] * arm * loads.drag;
     workspace.grid_normal[g] = grid_weights_[g] * loads.normal;
@@ -378,7 +379,7 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
     const double tangential = arm * angular_velocity - sin_alpha_ * grid_velocity[g];
     const double vertical = climb_rate + cos_alpha_ * grid_velocity[g] + inflow;
     const SectionLoadDerivatives d = aerodynamics_->station_load_derivatives(
-        grid_points_[g], tangential, vertical, ws.grid_inflow_angle[g]);
+        grid_points_[g], tangential, vertical, ws.grid_inflow_start[g]);
     const double w = grid_weights_[g];
     grid_lift_dt[g] = blades * w * d.by_tangential_speed.lift;
     grid_lift_dp[g] = blades * w * d.by_vertical_speed.lift;
@@ -416,11 +417,14 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
       const UniformInflow& v = ws.inflow;
       const double by_climb = state_column == state_index::kClimbRate ? v.by_climb_speed : 0.0;
       double rate = 0.0;  // dv_i/dx_j
+      // ∂T/∂v at v_i itself: the hub-force row of ∂b/∂v_i (the solve's own is that of its last
+      // Newton iterate, up to ~1e-8 m/s away, which left 1e-11 in the Jacobian).
+      const double thrust_by_inflow = inflow_forces[0];
       if (std::isinf(v.by_thrust)) {
         // T = 0 in hover (v_i ∝ √T): the limit v_T → ∞ of the quotient.
-        if (v.thrust_by_inflow != 0.0) rate = -db[0] / v.thrust_by_inflow;
+        if (thrust_by_inflow != 0.0) rate = -db[0] / thrust_by_inflow;
       } else {
-        rate = (v.by_thrust * db[0] + by_climb) / (1.0 - v.by_thrust * v.thrust_by_inflow);
+        rate = (v.by_thrust * db[0] + by_climb) / (1.0 - v.by_thrust * thrust_by_inflow);
       }
       db += rate * inflow_forces;
     }

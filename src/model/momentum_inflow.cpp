@@ -52,6 +52,15 @@ UpwardThrustInflow upward_thrust_inflow(double loading, double climb_speed) {
     const double half = 0.5 * climb_speed;
     double root = std::sqrt(half * half + loading);
     if (!(root > 1e-150 && root < 1e150)) root = std::hypot(half, v_h);
+    // V + 2v = 2√(...) = 2 root, so v = w/(V/2 + root) and ∂v/∂w = 1/(2 root) share one
+    // division (the BEMT residual calls this per station and evaluation).
+    const double product = root * (half + root);
+    if (product > 0.0 && product < kInfinity) {
+      const double inverse = 1.0 / product;
+      const double velocity = loading * root * inverse;
+      const double by_loading = 0.5 * (half + root) * inverse;
+      return {velocity, by_loading, -velocity * by_loading, InflowBranch::climb};
+    }
     const double velocity = loading == 0.0 ? 0.0 : loading / (0.5 * climb_speed + root);
     const double denominator = climb_speed + 2.0 * velocity;
     return {velocity, denominator > 0.0 ? 1.0 / denominator : kInfinity,
@@ -112,13 +121,19 @@ MomentumInflow momentum_inflow(double thrust, double climb_speed, double air_den
     throw RunError("momentum inflow: the disc loading T/(2 rho A) overflows (T = " +
                    format_number(thrust) + " N, A = " + format_number(disc_area) + " m^2)");
   }
+  MomentumInflow result = momentum_inflow_of_loading(loading, climb_speed);
+  result.by_thrust *= loading_per_thrust;
+  return result;
+}
+
+MomentumInflow momentum_inflow_of_loading(double loading, double climb_speed) {
   // Mirror a downward thrust: v_i(w, V) = −v_i(−w, −V); both partial derivatives keep their sign.
   const bool mirrored = loading < 0.0;
   const UpwardThrustInflow up = mirrored ? upward_thrust_inflow(-loading, -climb_speed)
                                          : upward_thrust_inflow(loading, climb_speed);
   MomentumInflow result;
   result.induced_velocity = mirrored ? -up.velocity : up.velocity;
-  result.by_thrust = up.by_loading * loading_per_thrust;
+  result.by_thrust = up.by_loading;
   result.by_climb_speed = up.by_climb_speed;
   result.branch = up.branch;
   result.mirrored = mirrored;

@@ -10,6 +10,8 @@
 #include <span>
 #include <string>
 
+#include "rotorbeam/model/inflow_start.hpp"
+
 namespace rotorbeam {
 
 struct Parameters;
@@ -82,15 +84,16 @@ class AerodynamicModel {
   virtual int num_blades() const { return 1; }
   /// loads() and load_derivatives() for the time loop: `warm_start` is this station's slot in
   /// the caller's workspace, the start of a model that solves an inflow per station (BEMT: the
-  /// inflow angle φ [rad] of the previous evaluation, NaN: none), updated on return. The answer
-  /// does not depend on it beyond the solver's tolerance. The default ignores it.
+  /// previous evaluation's φ, its speeds and sensitivities, inflow_start.hpp; default: none),
+  /// updated on return. The answer does not depend on it beyond the solver's tolerance. The
+  /// default ignores it.
   virtual SectionLoads station_loads(double x, double tangential_speed, double vertical_speed,
-                                     double& /*warm_start*/) const {
+                                     InflowStart& /*warm_start*/) const {
     return loads(x, tangential_speed, vertical_speed);
   }
   virtual SectionLoadDerivatives station_load_derivatives(double x, double tangential_speed,
                                                           double vertical_speed,
-                                                          double& /*warm_start*/) const {
+                                                          InflowStart& /*warm_start*/) const {
     return load_derivatives(x, tangential_speed, vertical_speed);
   }
 

@@ -34,6 +34,7 @@
 
 #include <limits>
 
+#include "rotorbeam/model/inflow_start.hpp"
 #include "rotorbeam/model/polar.hpp"
 
 namespace rotorbeam {
@@ -89,6 +90,15 @@ struct BemtAngle {
   /// within angle_tolerance of φ (then the implicit derivative needs no further evaluation).
   BemtResidual partials;
   bool has_partials = false;
+  /// sin φ, cos φ [-] and the polar at α_e = θ − φ from the last residual evaluation, carried
+  /// to φ across the last Newton step δ (sin, cos to O(δ³), the coefficients to O(δ²)), so
+  /// the loads need no evaluation of their own; `has_section_values` false when the solve
+  /// ended without a Newton step (Brent's fallback, φ_0 exact).
+  double sin_inflow_angle = 0.0;
+  double cos_inflow_angle = 1.0;
+  PolarCoefficients coefficients;
+  bool has_section_values = false;
+  bool fast = false;  ///< accepted by the predictor's one Newton step (the overload below)
 };
 
 /// Prandtl's tip loss F_tip = (2/π) arccos(exp(−(N_b/2)(R − r)/(r |sin φ|))) [-] for N_b
@@ -118,6 +128,17 @@ BemtResidual bemt_residual_partials(const BemtSection& section, const Polar& pol
 BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
                                   const BemtOptions& options,
                                   double guess = std::numeric_limits<double>::quiet_NaN());
+
+/// The time loop's solve, from the previous solve of this station (`start`, updated on
+/// return; default-constructed: a cold start). With a smooth polar (Polar::smooth) it first
+/// predicts φ ≈ φ' + (dφ/dU_t) ΔU_t + (dφ/dV_c) ΔV_c from the last answer φ' and its
+/// sensitivities, takes one Newton step δ = −G/G_φ there and accepts it when the Newton error
+/// bound K δ² with the curvature K = |G_φφ|/(2|G_φ|) (estimated from the last two slopes of G,
+/// with a safety factor and a floor, bemt.cpp) is below options.angle_tolerance; otherwise the
+/// safeguarded bracketed iteration from the prediction, as the overload above. Either way φ is
+/// the root to the tolerance, whatever the history.
+BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
+                                  const BemtOptions& options, InflowStart& start);
 
 /// Solves the annulus for φ and returns the inflow, the coefficients and the section loads
 /// per unit length of one blade (docs/model.md (D66)). InputError for invalid input, among them a

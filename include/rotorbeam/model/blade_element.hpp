@@ -73,10 +73,10 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   SectionLoadDerivatives load_derivatives(double x, double tangential_speed,
                                           double vertical_speed) const override;
   SectionLoads station_loads(double x, double tangential_speed, double vertical_speed,
-                             double& warm_start) const override;
+                             InflowStart& warm_start) const override;
   SectionLoadDerivatives station_load_derivatives(double x, double tangential_speed,
                                                   double vertical_speed,
-                                                  double& warm_start) const override;
+                                                  InflowStart& warm_start) const override;
   std::string name() const override { return "blade-element"; }
   int num_blades() const override { return options_.num_blades; }
   bool has_uniform_inflow() const override { return options_.inflow == InflowKind::uniform; }
@@ -118,12 +118,15 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   /// inflow's Newton slope), for U_t > 0 without atan2 and hypot.
   SectionLoads element_by_wind(double x, double tangential_speed, double wind_speed,
                                SectionLoads& by_wind) const;
-  /// The BEMT inflow angle φ [rad] of the station from `warm_start` (updated); with
-  /// `partials`, the residual's partials at the last Newton iterate (by_angle 0: none).
-  double bemt_angle(double x, double tangential_speed, double vertical_speed, double& warm_start,
-                    BemtResidual* partials = nullptr) const;
+  /// The BEMT solve of the station from `warm_start` (updated): φ [rad], the residual's
+  /// partials at the last Newton iterate and the section values there (bemt.hpp).
+  BemtAngle bemt_angle(double x, double tangential_speed, double vertical_speed,
+                       InflowStart& warm_start) const;
   /// The loads at a given inflow angle φ [rad] (D65)–(D66), W = U_t/cos φ.
   SectionLoads element_at_angle(double x, double tangential_speed, double inflow_angle) const;
+  /// The same from sin φ, cos φ [-] and the polar at θ − φ (a BEMT solve's last evaluation).
+  SectionLoads element_at_angle(double tangential_speed, double sin_inflow_angle,
+                                double cos_inflow_angle, const PolarCoefficients& c) const;
 
   double air_density_;  ///< ρ_f [kg/m³]
   double chord_;        ///< c [m]

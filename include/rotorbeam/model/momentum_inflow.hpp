@@ -62,6 +62,11 @@ double hover_induced_velocity(double thrust, double air_density, double disc_are
 MomentumInflow momentum_inflow(double thrust, double climb_speed, double air_density,
                                double disc_area);
 
+/// The same curve for the disc loading w = T/(2ρA) [m²/s²] given directly, without input
+/// checks (the BEMT annulus' residual, whose ρ and area are checked once per solve): w and
+/// V_c [m/s] must be finite. `by_thrust` is then ∂v_i/∂w [s/m].
+MomentumInflow momentum_inflow_of_loading(double loading, double climb_speed);
+
 /// Momentum theory's ideal power P = T (V_c + v_i) [W] (climb power T V_c plus induced
 /// power T v_i) for T [N], V_c [m/s], ρ [kg/m³], A [m²].
 double ideal_power(double thrust, double climb_speed, double air_density, double disc_area);

@@ -36,6 +36,10 @@ class Polar {
   /// Where coefficients() gives values [rad] (a table with the error policy: its rows).
   virtual AngleRange angle_range() const { return {}; }
   virtual std::string name() const = 0;
+  /// Whether C_L and C_D are smooth (twice continuously differentiable) in α_e over the whole
+  /// range, so that a Newton step's error follows from the residual's curvature (bemt.hpp's
+  /// fast path relies on it; a table's slopes jump at its rows).
+  virtual bool smooth() const { return false; }
 
   double lift_coefficient(double angle_of_attack) const {
     return coefficients(angle_of_attack).lift;
@@ -58,6 +62,7 @@ class FlatPlatePolar final : public Polar {
  public:
   PolarCoefficients coefficients(double angle_of_attack) const override;
   std::string name() const override { return "flat-plate"; }
+  bool smooth() const override { return true; }
 };
 
 /// A linear section (docs/model.md §13): C_L = a (α_e − α_0), C_D = c_d0 + c_d1 α_e + c_d2 α_e².
@@ -68,6 +73,7 @@ class LinearPolar final : public Polar {
               double drag_linear = 0.0, double drag_quadratic = 0.0);
   PolarCoefficients coefficients(double angle_of_attack) const override;
   std::string name() const override { return "linear"; }
+  bool smooth() const override { return true; }
 
   double lift_curve_slope() const { return lift_curve_slope_; }  ///< a [1/rad]
   double zero_lift_angle() const { return zero_lift_angle_; }    ///< α_0 [rad]
