@@ -176,6 +176,14 @@ TEST(BladeElement, UniformInflowIsIndependentOfTheWarmStartAndBalancesMomentum) 
   }
 }
 
+// The systems of the warm-start tests: FD N = 21 and AM n = 1 with that inflow.
+std::unique_ptr<HubBeamSystem> warm_start_system(InflowKind inflow, DiscretizationMethod method) {
+  return make_discretization(
+      Parameters{},
+      blade_element_options(inflow, method,
+                            method == DiscretizationMethod::finite_difference ? 21 : 1));
+}
+
 // The workspace keeps the inflow solves' last answers as warm starts (docs/model.md (D70),
 // (D72)): a workspace that evaluated other states (near, as in a time step, and far) gives the
 // derivative and the Jacobian of a fresh one (a cold start from the closed forms) to the
@@ -183,10 +191,7 @@ TEST(BladeElement, UniformInflowIsIndependentOfTheWarmStartAndBalancesMomentum) 
 TEST(BladeElement, WarmAndColdStartedEvaluationsAgree) {
   for (const auto inflow : {InflowKind::uniform, InflowKind::bem}) {
     for (const auto method : kDiscretizationMethods) {
-      Parameters p;
-      const auto system = make_discretization(
-          p, blade_element_options(inflow, method,
-                                   method == DiscretizationMethod::finite_difference ? 21 : 1));
+      const auto system = warm_start_system(inflow, method);
       const int n = system->num_states();
       const Eigen::VectorXd x = moving_state(*system, 0.8, 85.0);
       Eigen::VectorXd u(2);
@@ -220,10 +225,7 @@ TEST(BladeElement, WarmAndColdStartedEvaluationsAgree) {
 TEST(BladeElement, AWarmWorkspaceAlongAJumpyTrajectoryGivesTheColdAnswers) {
   for (const auto inflow : {InflowKind::uniform, InflowKind::bem}) {
     for (const auto method : kDiscretizationMethods) {
-      Parameters p;
-      const auto system = make_discretization(
-          p, blade_element_options(inflow, method,
-                                   method == DiscretizationMethod::finite_difference ? 21 : 1));
+      const auto system = warm_start_system(inflow, method);
       const int n = system->num_states();
       Eigen::VectorXd u(2);
       u << 0.0, 2.0;

@@ -17,6 +17,7 @@ namespace {
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string format_number(double value) {
   char buffer[32];
@@ -52,7 +53,22 @@ double prandtl_factor(double exponent) { return prandtl_factor(exponent, 0.0).va
 [[noreturn]] void fail(const std::string& message) { throw InputError("BEMT: " + message); }
 
 // Builds no message unless something is wrong (this runs once per station and time step).
+[[gnu::cold, gnu::noinline]] void validate_in_detail(const BemtSection& s,
+                                                     const BemtOptions& options);
 void validate(const BemtSection& s, const BemtOptions& options) {
+  // All checks of validate_in_detail in one expression without branches (NaN fails every
+  // comparison); the detail, and the message, only when one fails.
+  const bool fine = (s.radius > 0.0) & (s.radius <= s.rotor_radius) & (s.rotor_radius < kInfinity) &
+                    (s.num_blades >= 1) & (s.chord > 0.0) & (s.chord < kInfinity) &
+                    (std::abs(s.pitch) < kInfinity) & (s.tangential_speed > 0.0) &
+                    (s.tangential_speed < kInfinity) & (std::abs(s.climb_speed) < kInfinity) &
+                    (s.air_density > 0.0) & (s.air_density < kInfinity) &
+                    (options.angle_tolerance > 0.0) & (options.angle_tolerance < kInfinity) &
+                    (options.max_evaluations >= 1) &
+                    (!options.tip_loss | (s.radius < s.rotor_radius)) & !options.root_loss;
+  if (!fine) validate_in_detail(s, options);
+}
+void validate_in_detail(const BemtSection& s, const BemtOptions& options) {
   const auto finite_positive = [](double value) { return std::isfinite(value) && value > 0.0; };
   if (!finite_positive(s.radius))
     fail("radius r_s = " + format_number(s.radius) + " m must be > 0");
@@ -215,7 +231,6 @@ constexpr double kCurvatureSafety = 4.0;
 constexpr double kCurvatureFloor = 1.0;       // [1/rad]
 constexpr double kCurvatureInterval = 1e-12;  // [rad]
 constexpr int kFastSteps = 3;                 // Newton steps before the bracketed solve
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // |ΔG_φ/Δφ| / (2|G_φ|) between (a0, s0) and (a1, s1) [1/rad], NaN when they are too close.
 double curvature_between(double a0, double s0, double a1, double s1) {

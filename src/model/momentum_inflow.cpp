@@ -44,14 +44,13 @@ struct UpwardThrustInflow {
 };
 
 UpwardThrustInflow upward_thrust_inflow(double loading, double climb_speed) {
-  const double v_h = std::sqrt(loading);
   if (climb_speed >= 0.0) {
     // v_i = −V/2 + √((V/2)² + w) = w / (V/2 + √((V/2)² + w)); from v² + V v = w,
     // ∂v/∂w = 1/(V + 2v), ∂v/∂V = −v/(V + 2v). At w = V = 0 the slope in w is +∞ (v = √w).
     // √((V/2)² + w) without hypot's cost; hypot where the squares could under- or overflow.
     const double half = 0.5 * climb_speed;
     double root = std::sqrt(half * half + loading);
-    if (!(root > 1e-150 && root < 1e150)) root = std::hypot(half, v_h);
+    if (!(root > 1e-150 && root < 1e150)) root = std::hypot(half, std::sqrt(loading));
     // V + 2v = 2√(...) = 2 root, so v = w/(V/2 + root) and ∂v/∂w = 1/(2 root) share one
     // division (the BEMT residual calls this per station and evaluation).
     const double product = root * (half + root);
@@ -66,6 +65,7 @@ UpwardThrustInflow upward_thrust_inflow(double loading, double climb_speed) {
     return {velocity, denominator > 0.0 ? 1.0 / denominator : kInfinity,
             denominator > 0.0 ? -velocity / denominator : 0.0, InflowBranch::climb};
   }
+  const double v_h = std::sqrt(loading);
   if (climb_speed + 2.0 * v_h < 0.0) {
     // v_i = a − b, a = −V/2 > v_h, b = √(a² − w) = √(a − v_h) √(a + v_h) > 0 (no underflow of
     // a² for tiny a), as w/(a + b); from v² + V v = −w: V + 2v = −2b, ∂v/∂w = 1/(2b),
