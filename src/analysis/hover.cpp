@@ -34,7 +34,8 @@ HoverPoint hover_point(const HubBeamSystem& system, double angular_velocity, dou
   point.pitch = p.angle_of_attack;
   point.angular_velocity = angular_velocity;
   point.climb_speed = climb_speed;
-  point.thrust = p.total_mass() * p.gravity - trim.force;  // F* = m g − T
+  // F* = m g − T, m = m_H + N_b m_b (D74).
+  point.thrust = system.total_mass() * p.gravity - trim.force;
   point.torque = trim.torque;
   point.power = point.torque * angular_velocity;
   const double radius = p.hub_radius + p.length;
@@ -93,7 +94,7 @@ double steady_climb_rate(const HubBeamSystem& system, double angular_velocity) {
   const Parameters& p = system.parameters();
   const std::unique_ptr<DynamicsWorkspace> workspace = system.make_workspace();
   TrimState trim;
-  const double weight = p.total_mass() * p.gravity;
+  const double weight = system.total_mass() * p.gravity;  // hub and N_b blades (D74)
   // T(V_c) − m g = −F*.
   const auto excess = [&](double climb) {
     system.trim(angular_velocity, climb, true, trim, *workspace);

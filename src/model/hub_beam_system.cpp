@@ -122,7 +122,11 @@ HubBeamSystem::HubBeamSystem(const Parameters& parameters,
   assert(aerodynamics_);
   sin_alpha_ = std::sin(parameters_.angle_of_attack);
   cos_alpha_ = std::cos(parameters_.angle_of_attack);
-  total_mass_ = parameters_.total_mass();
+  // N_b identical blades deflecting alike (docs/model.md (D74)): the hub rows carry N_b blades.
+  num_blades_ = aerodynamics_->num_blades();
+  assert(num_blades_ >= 1);
+  blades_ = num_blades_;
+  total_mass_ = parameters_.hub_mass + blades_ * parameters_.beam_mass();
   stiffened_ = parameters_.centrifugal_stiffening;
 }
 
@@ -135,9 +139,12 @@ double HubBeamSystem::tension_function(double x) const {
 void HubBeamSystem::finish_setup() {
   height_border_ = cos_alpha_ * mass_coupling_;
   angle_border_ = -sin_alpha_ * moment_coupling_;
-  schur_hh_ = (height_border_.array().square() / beam_mass_.array()).sum();
-  schur_ht_ = (height_border_.array() * angle_border_.array() / beam_mass_.array()).sum();
-  schur_tt_ = (angle_border_.array().square() / beam_mass_.array()).sum();
+  hub_height_border_ = blades_ * height_border_;
+  hub_angle_border_ = blades_ * angle_border_;
+  // N_b Cᵀ M_cc⁻¹ C (D74): the hub rows see N_b blades, each blade's rows its own coupling.
+  schur_hh_ = blades_ * (height_border_.array().square() / beam_mass_.array()).sum();
+  schur_ht_ = blades_ * (height_border_.array() * angle_border_.array() / beam_mass_.array()).sum();
+  schur_tt_ = blades_ * (angle_border_.array().square() / beam_mass_.array()).sum();
   stiffness_sparse_ = stiffness_dense_.sparseView(0.0, 0.0);
   if (centrifugal_stiffness_.size() == 0)
     centrifugal_stiffness_ = Eigen::MatrixXd::Zero(num_coordinates_, num_coordinates_);
@@ -149,7 +156,7 @@ void HubBeamSystem::finish_setup() {
 // The air loads on the grid from the section speeds in workspace.grid_tangential/_vertical:
 // the uniform inflow first when the model has one (D70), then per station (D15) or (D65)–(D68).
 // Sets W_g f_n,g in workspace.grid_normal; returns the hub's lift Σ N_b W ℓ [N] and drag
-// moment Σ N_b W (r+x) d [N·m] (N_b identical blades, docs/model.md §13).
+// moment Σ N_b W (r+x) d [N·m] (N_b identical blades, docs/model.md §13, (D74)).
 std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace& workspace) const {
   double inflow = 0.0;
   bool loads_given = false;
@@ -176,15 +183,14 @@ std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace&
     drag_moment += grid_weights_[g] * arm * loads.drag;
     workspace.grid_normal[g] = grid_weights_[g] * loads.normal;
   }
-  const double blades = aerodynamics_->num_blades();
-  return {blades * lift_total, blades * drag_moment};
+  return {blades_ * lift_total, blades_ * drag_moment};
 }
 
-// docs/model.md (D24), one form for finite differences and assumed modes:
-//   b_h = −m g + Σ_g W_g ℓ_g + F
-//   b_θ = −2 sin²α θ̇ cᵀM_cc ċ − Σ_g W_g (r+x_g) d_g + T
-//   b_c = θ̇² sin²α M_cc c − g cos α m_c − K c + Sᵀ(W ∘ f_n)
-// and, when stiffened (D60), b_θ gains 2 θ̇ cᵀ K_J ċ (= −J̇_G θ̇) and b_c gains −θ̇² K_G c.
+// docs/model.md (D24), one form for finite differences and assumed modes, with N_b blades (D74):
+//   b_h = −m g + N_b Σ_g W_g ℓ_g + F                       (m = m_H + N_b m_b)
+//   b_θ = −2 N_b sin²α θ̇ cᵀM_cc ċ − N_b Σ_g W_g (r+x_g) d_g + T
+//   b_c = θ̇² sin²α M_cc c − g cos α m_c − K c + Sᵀ(W ∘ f_n)  (one blade's: the rows over N_b)
+// and, when stiffened (D60), b_θ gains 2 N_b θ̇ cᵀ K_J ċ (= −J̇_G θ̇) and b_c gains −θ̇² K_G c.
 void HubBeamSystem::generalized_forces(const Eigen::Ref<const Eigen::VectorXd>& state,
                                        const Eigen::Ref<const Eigen::VectorXd>& input,
                                        Eigen::Ref<Eigen::VectorXd> forces,
@@ -223,19 +229,22 @@ void HubBeamSystem::generalized_forces(const Eigen::Ref<const Eigen::VectorXd>& 
                       gravity * cos_alpha_ * mass_coupling_[k] - stiffness_forces[k];
   }
   forces[0] = -total_mass_ * gravity + lift_total + input[input_index::kForce];
-  forces[1] = -2.0 * sin2 * angular_velocity * coriolis - drag_moment + input[input_index::kTorque];
+  forces[1] = -2.0 * blades_ * sin2 * angular_velocity * coriolis - drag_moment +
+              input[input_index::kTorque];
   workspace.tension_inertia = 0.0;
   if (stiffened_) {
     double tension_rate = 0.0;
     add_centrifugal_terms(coordinates, velocities, angular_velocity * angular_velocity, beam_forces,
                           workspace.centrifugal, workspace.tension_inertia, tension_rate);
-    forces[1] += 2.0 * angular_velocity * tension_rate;
+    forces[1] += 2.0 * blades_ * angular_velocity * tension_rate;
   }
 }
 
-// Arrow solve of M q̈ = b (docs/model.md (D26)): eliminate the beam block,
-//   (A − Cᵀ M_cc⁻¹ C) [ḧ, θ̈]ᵀ = b_hub − Cᵀ M_cc⁻¹ b_c,   c̈ = M_cc⁻¹ (b_c − C [ḧ, θ̈]ᵀ).
-// Only M_θθ depends on the state; Cᵀ M_cc⁻¹ C is constant. O(n), no allocation.
+// Arrow solve of M q̈ = b (docs/model.md (D26), (D74)): with b_c one blade's rows (M's over N_b),
+// eliminate the beam block,
+//   (A − N_b Cᵀ M_cc⁻¹ C) [ḧ, θ̈]ᵀ = b_hub − N_b Cᵀ M_cc⁻¹ b_c,   c̈ = M_cc⁻¹ (b_c − C [ḧ, θ̈]ᵀ),
+// A = diag(m_H + N_b m_b, I_H + N_b J_b(c)). Only M_θθ depends on the state; N_b Cᵀ M_cc⁻¹ C is
+// constant. O(n), no allocation.
 void HubBeamSystem::accelerations(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
                                   const Eigen::Ref<const Eigen::VectorXd>& forces,
                                   Eigen::Ref<Eigen::VectorXd> result) const {
@@ -249,18 +258,19 @@ void HubBeamSystem::accelerations(const Eigen::Ref<const Eigen::VectorXd>& beam_
                                   const Eigen::Ref<const Eigen::VectorXd>& forces,
                                   Eigen::Ref<Eigen::VectorXd> result) const {
   const int n = num_coordinates_;
-  double spin_inertia = parameters_.hub_inertia + beam_rotary_inertia_;  // M_θθ
+  // M_θθ = I_H + N_b J_b(c) (D74), each factor N_b exact when N_b = 1.
+  double spin_inertia = parameters_.hub_inertia + blades_ * beam_rotary_inertia_;
   double reduced_height = forces[0];
   double reduced_angle = forces[1];
-  const double sin2 = sin_alpha_ * sin_alpha_;
+  const double hub_sin2 = blades_ * sin_alpha_ * sin_alpha_;
   for (int k = 0; k < n; ++k) {
-    spin_inertia += sin2 * beam_mass_[k] * beam_coordinates[k] * beam_coordinates[k];
+    spin_inertia += hub_sin2 * beam_mass_[k] * beam_coordinates[k] * beam_coordinates[k];
     const double scaled = forces[2 + k] / beam_mass_[k];
-    reduced_height -= height_border_[k] * scaled;
-    reduced_angle -= angle_border_[k] * scaled;
+    reduced_height -= hub_height_border_[k] * scaled;
+    reduced_angle -= hub_angle_border_[k] * scaled;
   }
   // J(c) gains −cᵀ K_J c (D57), (D60).
-  if (stiffened_) spin_inertia -= tension_inertia;
+  if (stiffened_) spin_inertia -= blades_ * tension_inertia;
   const double s00 = total_mass_ - schur_hh_;
   const double s01 = -schur_ht_;
   const double s11 = spin_inertia - schur_tt_;
@@ -298,23 +308,28 @@ void HubBeamSystem::derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
 void HubBeamSystem::solve_mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
                                       const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                       Eigen::Ref<Eigen::VectorXd> solution) const {
-  accelerations(beam_coordinates, rhs, solution);
+  // The symmetric M's beam rows are N_b blades' (D74); accelerations() takes one blade's.
+  Eigen::VectorXd per_blade = rhs;
+  per_blade.tail(num_coordinates_) /= blades_;
+  accelerations(beam_coordinates, per_blade, solution);
 }
 
 Eigen::MatrixXd HubBeamSystem::mass_matrix(
     const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates) const {
   const int n = num_coordinates_;
   Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n + 2, n + 2);
+  // N_b blades deflecting alike (D74): every blade entry N_b times.
   mass(0, 0) = total_mass_;
-  mass(1, 1) =
-      parameters_.hub_inertia + beam_rotary_inertia_ +
-      sin_alpha_ * sin_alpha_ * (beam_mass_.array() * beam_coordinates.array().square()).sum();
-  if (stiffened_) mass(1, 1) -= spin_tension_form(beam_coordinates, beam_coordinates);  // (D57)
-  mass.block(0, 2, 1, n) = height_border_.transpose();
-  mass.block(2, 0, n, 1) = height_border_;
-  mass.block(1, 2, 1, n) = angle_border_.transpose();
-  mass.block(2, 1, n, 1) = angle_border_;
-  mass.block(2, 2, n, n) = beam_mass_.asDiagonal();
+  mass(1, 1) = parameters_.hub_inertia + blades_ * beam_rotary_inertia_ +
+               blades_ * sin_alpha_ * sin_alpha_ *
+                   (beam_mass_.array() * beam_coordinates.array().square()).sum();
+  if (stiffened_)
+    mass(1, 1) -= blades_ * spin_tension_form(beam_coordinates, beam_coordinates);  // (D57)
+  mass.block(0, 2, 1, n) = hub_height_border_.transpose();
+  mass.block(2, 0, n, 1) = hub_height_border_;
+  mass.block(1, 2, 1, n) = hub_angle_border_.transpose();
+  mass.block(2, 1, n, 1) = hub_angle_border_;
+  mass.block(2, 2, n, n) = (blades_ * beam_mass_).asDiagonal();
   return mass;
 }
 
@@ -339,7 +354,8 @@ void HubBeamSystem::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& state,
 }
 
 // ∂f/∂x. The acceleration rows follow from M q̈ = b: ∂q̈/∂x = M⁻¹ (∂b/∂x − (∂M/∂x) q̈),
-// where only M_θθ depends on the state (∂M_θθ/∂c_k = 2 sin²α (M_cc c)_k − 2 (K_J c)_k).
+// where only M_θθ depends on the state (∂M_θθ/∂c_k = N_b (2 sin²α (M_cc c)_k − 2 (K_J c)_k)); the
+// θ row's blade terms carry N_b (D74), the beam rows are one blade's.
 void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
                                    const Eigen::Ref<const Eigen::VectorXd>& input,
                                    Eigen::Ref<Eigen::MatrixXd> jacobian,
@@ -351,6 +367,7 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
   const double angular_velocity = state[state_index::kAngularVelocity];
   const double radius = parameters_.hub_radius;
   const double sin2 = sin_alpha_ * sin_alpha_;
+  const double blades = blades_;
 
   generalized_forces(state, input, ws.forces, ws);
   accelerations(ws.coordinates, ws.forces, ws.accelerations);
@@ -372,7 +389,6 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
   // (grid_velocity and the uniform inflow are set by generalized_forces).
   const bool uniform_inflow = aerodynamics_->has_uniform_inflow();
   const double inflow = uniform_inflow ? ws.inflow.induced_velocity : 0.0;
-  const double blades = aerodynamics_->num_blades();
   for (Eigen::Index g = 0; g < grid_size; ++g) {
     const double arm = radius + grid_points_[g];
     const double tangential = arm * angular_velocity - sin_alpha_ * grid_velocity[g];
@@ -446,12 +462,13 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
 
   // Column θ̇: U_t = (r+x) θ̇ − …, and the Coriolis and centrifugal terms.
   db[0] = (arms * grid_lift_dt.array()).sum();
-  db[1] = -2.0 * sin2 * mass_times_c.dot(velocities) - (arms.square() * grid_drag_dt.array()).sum();
+  db[1] = -2.0 * blades * sin2 * mass_times_c.dot(velocities) -
+          (arms.square() * grid_drag_dt.array()).sum();
   grid_scratch = (arms * grid_normal_dt.array()).matrix();
   project_from_grid(grid_scratch, db.tail(n));
   db.tail(n) += 2.0 * angular_velocity * sin2 * mass_times_c;
   if (stiffened_) {
-    db[1] += 2.0 * tension.dot(velocities);
+    db[1] += 2.0 * blades * tension.dot(velocities);
     db.tail(n) -= (2.0 * angular_velocity) * ws.centrifugal;
   }
   store_column(state_index::kAngularVelocity);
@@ -459,12 +476,13 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
   for (int k = 0; k < n; ++k) {
     // Column c_k: centrifugal softening, stiffness, and M_θθ(c).
     db[0] = 0.0;
-    db[1] = -2.0 * sin2 *
+    db[1] = -2.0 * blades * sin2 *
             (angular_velocity * mass_times_cdot[k] + mass_times_c[k] * angular_acceleration);
     db.tail(n) = -stiffness_dense_.col(k);
     db[2 + k] += angular_velocity * angular_velocity * sin2 * beam_mass_[k];
     if (stiffened_) {
-      db[1] += 2.0 * (angular_velocity * tension_rate[k] + tension[k] * angular_acceleration);
+      db[1] +=
+          2.0 * blades * (angular_velocity * tension_rate[k] + tension[k] * angular_acceleration);
       db.tail(n) -= (angular_velocity * angular_velocity) * centrifugal_stiffness_.col(k);
     }
     store_column(state_index::beam_coordinate(k));
@@ -477,20 +495,21 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
     db[0] =
         ((-sin_alpha_ * grid_lift_dt.array() + cos_alpha_ * grid_lift_dp.array()) * shape).sum();
     db[1] =
-        -2.0 * sin2 * angular_velocity * mass_times_c[k] -
+        -2.0 * blades * sin2 * angular_velocity * mass_times_c[k] -
         (arms * (-sin_alpha_ * grid_drag_dt.array() + cos_alpha_ * grid_drag_dp.array()) * shape)
             .sum();
     grid_scratch =
         ((-sin_alpha_ * grid_normal_dt.array() + cos_alpha_ * grid_normal_dp.array()) * shape)
             .matrix();
     project_from_grid(grid_scratch, db.tail(n));
-    if (stiffened_) db[1] += 2.0 * angular_velocity * tension[k];
+    if (stiffened_) db[1] += 2.0 * blades * angular_velocity * tension[k];
     store_column(state_index::beam_velocity(k));
   }
 }
 
 // docs/model.md (D28), trim: θ̇ = ω, θ̈ = 0, ċ = c̈ = 0, ḧ = a. Then (D9) gives a (or F*), (D10)
-// gives T* = Σ W (r+x) d, and (D11) is linear in c*:
+// gives T* = N_b Σ W (r+x) d (with m = m_H + N_b m_b and N_b blades' lift, (D74)), and (D11), one
+// blade's, is linear in c*:
 //   (K + ω² K_G − ω² sin²α M_cc) c* = Sᵀ(W ∘ f_n) − (g + a) cos α m_c      (K_G = 0 unstiffened).
 void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_height,
                          TrimState& trim_state, DynamicsWorkspace& workspace) const {
@@ -586,9 +605,11 @@ double HubBeamSystem::energy(const Eigen::Ref<const Eigen::VectorXd>& state) con
   Eigen::VectorXd rates(n + 2);
   rates << state[state_index::kClimbRate], state[state_index::kAngularVelocity], velocities;
   const double kinetic = 0.5 * rates.dot(mass_matrix(coordinates) * rates);
-  const double bending = 0.5 * coordinates.dot(stiffness_dense_ * coordinates);
-  const double gravity = parameters_.gravity * (total_mass_ * state[state_index::kHeight] +
-                                                cos_alpha_ * mass_coupling_.dot(coordinates));
+  // N_b blades (D74): kinetic from the N_b-blade M, N_b blades' bending and gravity.
+  const double bending = blades_ * 0.5 * coordinates.dot(stiffness_dense_ * coordinates);
+  const double gravity =
+      parameters_.gravity * (total_mass_ * state[state_index::kHeight] +
+                             blades_ * cos_alpha_ * mass_coupling_.dot(coordinates));
   return kinetic + bending + gravity;
 }
 
@@ -605,12 +626,12 @@ Eigen::VectorXd HubBeamSystem::natural_frequencies() const {
 }
 
 double HubBeamSystem::highest_frequency() const {
-  // Free hub at rest: eliminating ḧ, θ̈ gives (M_cc − C A₀⁻¹ Cᵀ) c̈ + K c = 0,
-  // A₀ = diag(m, I_H + ∫ρA (r+x)²).
-  const double spin_inertia = parameters_.hub_inertia + beam_rotary_inertia_;
+  // Free hub at rest: eliminating ḧ, θ̈ gives (M_cc − N_b C A₀⁻¹ Cᵀ) c̈ + K c = 0,
+  // A₀ = diag(m_H + N_b m_b, I_H + N_b ∫ρA (r+x)²) (D74).
+  const double spin_inertia = parameters_.hub_inertia + blades_ * beam_rotary_inertia_;
   Eigen::MatrixXd effective_mass = beam_mass_.asDiagonal();
-  effective_mass -= height_border_ * height_border_.transpose() / total_mass_;
-  effective_mass -= angle_border_ * angle_border_.transpose() / spin_inertia;
+  effective_mass -= height_border_ * hub_height_border_.transpose() / total_mass_;
+  effective_mass -= angle_border_ * hub_angle_border_.transpose() / spin_inertia;
   const Eigen::MatrixXd dynamic = effective_mass.lu().solve(stiffness_dense_);
   Eigen::EigenSolver<Eigen::MatrixXd> solver(dynamic, false);
   double largest = 0.0;

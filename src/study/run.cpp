@@ -129,7 +129,7 @@ RunOutcome run_case(const RunConfig& config, const Dynamics& plant_dynamics,
   summary["derived"] = {{"EI", p.bending_stiffness()},
                         {"rho_A", p.mass_per_length()},
                         {"beam_mass", p.beam_mass()},
-                        {"total_mass", p.total_mass()},
+                        {"total_mass", plant->total_mass()},  // hub and N_b blades
                         {"hover_angular_velocity", hover},
                         {"max_stable_step", sim.timing.max_stable_step},
                         {"natural_frequencies_rad_s", [&] {

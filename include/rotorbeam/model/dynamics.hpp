@@ -97,6 +97,13 @@ class Dynamics {
   virtual DiscretizationMethod method() const = 0;  ///< for messages and files (to_string)
   virtual const Parameters& parameters() const = 0;
   virtual int num_beam_coordinates() const = 0;
+  /// N_b, the identical blades that deflect alike (docs/model.md (D74)); the beam coordinates
+  /// are one blade's, the hub equations carry N_b blades' mass, inertia and loads.
+  virtual int num_blades() const { return 1; }
+  /// m = m_H + N_b m_b, the mass of the hub and its N_b blades [kg] (D74).
+  double total_mass() const {
+    return parameters().hub_mass + num_blades() * parameters().beam_mass();
+  }
   int num_states() const { return state_index::kFirstBeam + 2 * num_beam_coordinates(); }
 
   /// A workspace for this object's evaluations, sized for it (allocates; make it once,

@@ -6,11 +6,13 @@
 //   m_c = ∫ρA φ_k dx,   s_c = ∫ρA (r + x) φ_k dx,
 // and a constant stiffness operator K. Finite differences (§7) and assumed modes (§8) are
 // both of this form; they differ only in S, W, M_cc, m_c, s_c and K, which the derived
-// classes supply. The mass matrix
-//   M = [ m        0            cos α m_cᵀ ]
-//       [ 0        M_θθ(c)     −sin α s_cᵀ ]
-//       [ cos α m_c  −sin α s_c   M_cc     ]
-// is an arrow matrix; it is solved in O(n) through the 2×2 Schur complement of M_cc.
+// classes supply. With N_b identical blades deflecting alike (docs/model.md (D74); c is one
+// blade's) the mass matrix
+//   M = [ m              0                N_b cos α m_cᵀ ]
+//       [ 0              M_θθ(c)         −N_b sin α s_cᵀ ]
+//       [ N_b cos α m_c  −N_b sin α s_c   N_b M_cc       ],   m = m_H + N_b m_b,
+// is an arrow matrix; it is solved in O(n) through the 2×2 Schur complement of M_cc. The beam
+// rows are N_b times one blade's equations; internally they are kept divided by N_b.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -26,6 +28,7 @@ class HubBeamSystem : public Dynamics {
  public:
   const Parameters& parameters() const override { return parameters_; }
   int num_beam_coordinates() const override { return num_coordinates_; }
+  int num_blades() const override { return num_blades_; }
   const AerodynamicModel& aerodynamics() const { return *aerodynamics_; }
 
   /// Scratch vectors sized for this system, and the trim's sparse LU factorization.
@@ -52,9 +55,11 @@ class HubBeamSystem : public Dynamics {
   }
   double highest_frequency() const override;
 
-  /// The dense mass matrix M(q) in q = [h, θ, c] (for tests and diagnostics only).
+  /// The dense, symmetric mass matrix M(q) in q = [h, θ, c] of the N_b-blade rotor (D74) (for
+  /// tests and diagnostics only).
   Eigen::MatrixXd mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates) const;
-  /// Solves M(q) a = rhs in O(n) through the arrow structure; a and rhs in q = [h, θ, c].
+  /// Solves M(q) a = rhs in O(n) through the arrow structure; a and rhs in q = [h, θ, c] (the
+  /// beam rows of rhs are N_b blades' generalized forces, as M's).
   void solve_mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
                          const Eigen::Ref<const Eigen::VectorXd>& rhs,
                          Eigen::Ref<Eigen::VectorXd> solution) const;
@@ -154,11 +159,15 @@ class HubBeamSystem : public Dynamics {
                           Eigen::Ref<Eigen::VectorXd> forces, Workspace& workspace) const;
 
   double sin_alpha_ = 0, cos_alpha_ = 0;
-  double total_mass_ = 0;
-  // Constant parts of the hub Schur complement: Cᵀ M_cc⁻¹ C with C = [cos α m_c, −sin α s_c].
+  int num_blades_ = 1;     ///< N_b, from the aerodynamic model (D74)
+  double blades_ = 1.0;    ///< N_b as a factor [-]
+  double total_mass_ = 0;  ///< m_H + N_b m_b [kg]
+  // Constant parts of the hub Schur complement: N_b Cᵀ M_cc⁻¹ C with C = [cos α m_c, −sin α s_c].
   double schur_hh_ = 0, schur_ht_ = 0, schur_tt_ = 0;
-  Eigen::VectorXd height_border_;  ///< cos α m_c
-  Eigen::VectorXd angle_border_;   ///< −sin α s_c
+  Eigen::VectorXd height_border_;      ///< cos α m_c: one blade's row
+  Eigen::VectorXd angle_border_;       ///< −sin α s_c: one blade's row
+  Eigen::VectorXd hub_height_border_;  ///< N_b cos α m_c: the h row's
+  Eigen::VectorXd hub_angle_border_;   ///< −N_b sin α s_c: the θ row's
 };
 
 }  // namespace rotorbeam
