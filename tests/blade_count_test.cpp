@@ -98,17 +98,6 @@ struct HandInvariants {
   }
 };
 
-Eigen::VectorXd excited_state(const HubBeamSystem& system) {
-  Eigen::VectorXd x = initial_state(system, InitialConditions{.height = 0.0,
-                                                              .climb_rate = 0.3,
-                                                              .angle = 0.2,
-                                                              .angular_velocity = 60.0,
-                                                              .tip_deflection = -0.05});
-  for (int k = 0; k < system.num_beam_coordinates(); ++k)
-    x[state_index::beam_velocity(k)] = 0.05 * std::sin(k + 1.0);
-  return x;
-}
-
 struct Drifts {
   double angular = 0.0, vertical = 0.0, energy = 0.0;
 };
@@ -117,7 +106,7 @@ struct Drifts {
 // factor `blades` (the model's own N_b is 3): p_θ constant, p_h + m g t constant, E constant.
 Drifts drifts(const HubBeamSystem& system, double blades, double step) {
   const HandInvariants hand(system);
-  Eigen::VectorXd x = excited_state(system);
+  Eigen::VectorXd x = testing::excited_state(system);
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   const double p_theta0 = hand.angular_momentum(x, blades);
   const double p_h0 = hand.vertical_momentum(x, blades);
@@ -157,7 +146,7 @@ TEST(BladeCount, InvariantsHoldWithTheirBladeCountFactors) {
       ASSERT_EQ(system->num_blades(), 3);
       EXPECT_DOUBLE_EQ(system->total_mass(), p.hub_mass + 3.0 * p.beam_mass());
       const HandInvariants hand(*system);
-      const Eigen::VectorXd x = excited_state(*system);
+      const Eigen::VectorXd x = testing::excited_state(*system);
       const Eigen::VectorXd momentum = system->generalized_momentum(x);
       EXPECT_NEAR(momentum[0], hand.vertical_momentum(x, 3.0), 1e-12 * std::abs(momentum[0]))
           << name;
@@ -205,7 +194,7 @@ TEST(BladeCount, ThreeBladesAreOneBladeOnAThirdOfTheHub) {
     const FiniteDifferenceBeam blade(third, blade_elements(third, 1), 11);
     const auto rotor_ws = rotor.make_workspace(), blade_ws = blade.make_workspace();
     const int n = rotor.num_states();
-    Eigen::VectorXd x = excited_state(rotor);
+    Eigen::VectorXd x = testing::excited_state(rotor);
     const Eigen::Vector2d u(2.0, 0.3), u_third = u / 3.0;  // [N], [N·m]
 
     Eigen::VectorXd f_rotor(n), f_blade(n);
@@ -338,7 +327,7 @@ TEST(BladeCount, ArrowSolveAndJacobianWithThreeBlades) {
   Parameters p;
   p.centrifugal_stiffening = true;
   const FiniteDifferenceBeam rotor(p, blade_elements(p, 3, InflowKind::uniform), 11);
-  const Eigen::VectorXd x = excited_state(rotor);
+  const Eigen::VectorXd x = testing::excited_state(rotor);
   const int n = rotor.num_beam_coordinates();
   const Eigen::VectorXd c = HandInvariants::coordinates(x, n);
   Eigen::VectorXd rhs(n + 2), arrow(n + 2);

@@ -455,6 +455,18 @@ TEST(Config, FlatPlateWarningOutsideFiveDegrees) {
       << config.warnings[0];
 }
 
+// The flat plate is one blade (docs/model.md (D74)): a blade count for it is said to be ignored.
+TEST(Config, FlatPlateWarnsThatItHasOneBlade) {
+  const std::string flat_plate = "aerodynamics.model=flat-plate";
+  EXPECT_TRUE(parse_run_config("", "t", {flat_plate, "rotor.blades=1"}).warnings.empty());
+  EXPECT_TRUE(parse_run_config("", "t", {"aerodynamics.model=blade-element", "rotor.blades=3"})
+                  .warnings.empty());
+  const RunConfig config = parse_run_config("", "t", {flat_plate, "rotor.blades=3"});
+  ASSERT_EQ(config.warnings.size(), 1u);
+  EXPECT_NE(config.warnings[0].find("rotor.blades = 3 is ignored"), std::string::npos)
+      << config.warnings[0];
+}
+
 TEST(Config, DiscretizationLimits) {
   expect_error("", {"discretization.nodes=4"}, {"discretization.nodes = 4", "at least 5"});
   expect_error("", {"discretization.nodes=1002"}, {"discretization.nodes = 1002", "at most 1001"});

@@ -21,14 +21,7 @@ struct Drift {
 
 Drift drift_over_one_second(const HubBeamSystem& system, double step) {
   const Parameters& p = system.parameters();
-  Eigen::VectorXd x = initial_state(system, InitialConditions{.height = 0.0,
-                                                              .climb_rate = 0.3,
-                                                              .angle = 0.2,
-                                                              .angular_velocity = 60.0,
-                                                              .tip_deflection = -0.05});
-  // Excite the beam's velocities too.
-  for (int k = 0; k < system.num_beam_coordinates(); ++k)
-    x[state_index::beam_velocity(k)] = 0.05 * std::sin(k + 1.0);
+  Eigen::VectorXd x = testing::excited_state(system);
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
   RungeKutta4 rk4(system);
   const Eigen::VectorXd p0 = system.generalized_momentum(x);

@@ -253,6 +253,7 @@ std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
   if (c.inflow) {
     options.aerodynamics = AerodynamicsKind::blade_element;
     options.blade_element.inflow = *c.inflow;
+    options.blade_element.num_blades = 3;  // the N_b-blade hub terms too (docs/model.md (D74))
     options.polar = std::make_shared<LinearPolar>(5.73, 0.0, 0.01, 0.0, 1.0);
   }
   return make_discretization(parameters, options);

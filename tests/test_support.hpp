@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "rotorbeam/model/assumed_modes_beam.hpp"
+#include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/finite_difference_beam.hpp"
 #include "rotorbeam/model/mode_shapes.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
@@ -21,6 +22,19 @@ inline std::shared_ptr<const AerodynamicModel> flat_plate(const Parameters& p) {
 inline Parameters without_air(Parameters p) {
   p.air_density = 0.0;
   return p;
+}
+
+/// A state for the invariant tests: climbing at 0.3 m/s, spinning at 60 rad/s, the beam bent to a
+/// tip deflection of −0.05 m, and its velocities excited too.
+inline Eigen::VectorXd excited_state(const Dynamics& system) {
+  Eigen::VectorXd x = initial_state(system, InitialConditions{.height = 0.0,
+                                                              .climb_rate = 0.3,
+                                                              .angle = 0.2,
+                                                              .angular_velocity = 60.0,
+                                                              .tip_deflection = -0.05});
+  for (int k = 0; k < system.num_beam_coordinates(); ++k)
+    x[state_index::beam_velocity(k)] = 0.05 * std::sin(k + 1.0);
+  return x;
 }
 
 /// (β_i L)² √(EI / (ρA L⁴)), the cantilever's i-th natural frequency [rad/s].

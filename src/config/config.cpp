@@ -397,6 +397,13 @@ void validate(Draft& draft) {
     config.warnings.push_back("beam.alpha_deg = " + format_number(alpha_deg) +
                               ": the flat-plate aerodynamics (C_L = 2πα) are meant for |α| ≤ 5°");
   }
+  const int blades = config.discretization.blade_element.num_blades;
+  if (blades != 1 && config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    // The flat plate is the paper's single blade (docs/model.md (D74) with N_b = 1).
+    config.warnings.push_back("rotor.blades = " + std::to_string(blades) +
+                              " is ignored: the flat-plate aerodynamics model one blade; "
+                              "aerodynamics.model = \"blade-element\" has N_b blades");
+  }
   if (config.control.mode == ControlMode::sdre) {
     for (double t : config.control.export_riccati_at) {
       if (t > time.end) {

@@ -239,7 +239,9 @@ const std::vector<KeyEntry>& key_table() {
         boolean_flag({"aerodynamics.root_loss", "", "false", "BEMT: Prandtl's root loss at r"},
                      ROTORBEAM_OPTION(discretization.blade_element.root_loss)));
     // [rotor]
-    t.push_back(integer({"rotor.blades", "", "1", "blade element: N_b identical blades"},
+    t.push_back(integer({"rotor.blades", "", "1",
+                         "blade element: N_b identical blades, their loads, mass and inertia on "
+                         "the hub"},
                         ROTORBEAM_OPTION(discretization.blade_element.num_blades)));
     t.push_back(number({"rotor.twist_deg", "deg", "0.0",
                         "blade element: linear twist, tip pitch minus root pitch"},

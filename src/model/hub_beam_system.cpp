@@ -308,7 +308,7 @@ void HubBeamSystem::derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
 void HubBeamSystem::solve_mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
                                       const Eigen::Ref<const Eigen::VectorXd>& rhs,
                                       Eigen::Ref<Eigen::VectorXd> solution) const {
-  // The symmetric M's beam rows are N_b blades' (D74); accelerations() takes one blade's.
+  // M's beam rows are N_b blades' (D74), accelerations() takes one blade's: a copy (diagnostic).
   Eigen::VectorXd per_blade = rhs;
   per_blade.tail(num_coordinates_) /= blades_;
   accelerations(beam_coordinates, per_blade, solution);
@@ -367,7 +367,7 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
   const double angular_velocity = state[state_index::kAngularVelocity];
   const double radius = parameters_.hub_radius;
   const double sin2 = sin_alpha_ * sin_alpha_;
-  const double blades = blades_;
+  const double blades = blades_;  // N_b (D74)
 
   generalized_forces(state, input, ws.forces, ws);
   accelerations(ws.coordinates, ws.forces, ws.accelerations);
