@@ -17,7 +17,6 @@
 #include "rotorbeam/model/blade_element.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
-#include "rotorbeam/simulation/simulation.hpp"
 #include "rotorbeam/study/run.hpp"
 #include "test_support.hpp"
 
@@ -359,17 +358,20 @@ TEST(BladeCount, SdreTracksTheSpeedOfAThreeBladedRotor) {
   const RunConfig config = parse_run_config(
       "", "test",
       {"control.mode=sdre", "control.omega_ref=80", "rotor.blades=3", "beam.alpha_deg=5",
-       "discretization.method=assumed-modes", "discretization.modes=2"});
+       "discretization.method=assumed-modes", "discretization.modes=2", "time.end=3"});
   const auto plant = make_discretization(config.parameters, config.discretization);
   ASSERT_EQ(plant->num_blades(), 3);
   const auto controller = make_controller(config, *plant, {});
-  SimulationOptions options;
-  options.time = config.time;
-  options.time.end = 3.0;
   SpeedTrace trace;
-  const SimulationSummary summary =
-      simulate(*plant, *controller, initial_state(*plant, config.initial), options, trace);
-  ASSERT_TRUE(summary.ok()) << summary.message;
+  const RunOutcome outcome = run_case(config, *plant, *controller, trace);
+  ASSERT_TRUE(outcome.simulation.ok()) << outcome.simulation.message;
+  ASSERT_NEAR(trace.time.back(), 3.0, 1e-9);
+  // summary.json states the hub's and three blades' mass, and their hover speed.
+  const Parameters& p = config.parameters;
+  EXPECT_DOUBLE_EQ(outcome.summary["derived"]["total_mass"].get<double>(),
+                   p.hub_mass + 3.0 * p.beam_mass());
+  EXPECT_DOUBLE_EQ(outcome.summary["derived"]["hover_angular_velocity"].get<double>(),
+                   hover_angular_velocity(*plant));
   const auto error_at = [&](double t) {
     std::size_t i = 0;
     while (i + 1 < trace.time.size() && trace.time[i] < t) ++i;
