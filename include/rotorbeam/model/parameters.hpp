@@ -33,7 +33,8 @@ struct Parameters {
   double bending_stiffness() const { return youngs_modulus * area_moment; }  ///< EI [N·m^2]
   double mass_per_length() const { return density * area; }                  ///< ρA [kg/m]
   double beam_mass() const { return mass_per_length() * length; }            ///< m_b [kg]
-  double total_mass() const { return hub_mass + beam_mass(); }               ///< m [kg]
+  /// m_H + m_b, the hub and one blade [kg]; with N_b blades the rotor's is Dynamics::total_mass().
+  double total_mass() const { return hub_mass + beam_mass(); }
 
   /// Throws InputError naming the first parameter that is not physical.
   void validate() const;
