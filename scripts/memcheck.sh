@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# valgrind memcheck on short runs of the built tool (issue 16): a closed-loop FD run, a short
-# paper study, a short sweep and one CAREX problem through `rotorbeam care`. Any leak
+# valgrind memcheck on short runs of the built tool (issue 16): a closed-loop FD run, two with
+# blade elements (BEMT, uniform inflow), a short paper study, a short sweep and one CAREX
+# problem through `rotorbeam care`. Any leak
 # (definite or indirect) or invalid access fails the command (valgrind --error-exitcode=3),
 # and this script says which. Uses the Release build (build/, or $BUILD_DIR): valgrind runs
 # the optimized code that users run, 20-50 times slower.
@@ -49,6 +50,14 @@ check() {
 }
 total=$SECONDS
 check run run examples/finite_difference.toml --set time.end=0.05 --out "$scratch/run" --quiet
+# Blade elements: BEMT with its warm-started fast path, three blades on the hub (D74) and the FD
+# tip load points (D35a); the uniform inflow on assumed modes.
+check bemt run examples/finite_difference.toml --set aerodynamics.model=blade-element \
+  --set aerodynamics.inflow=bem --set rotor.blades=3 --set discretization.tip_load_points=10 \
+  --set beam.centrifugal_stiffening=true --set time.end=0.01 --out "$scratch/bemt" --quiet
+check uniform run examples/assumed_modes.toml --set aerodynamics.model=blade-element \
+  --set aerodynamics.inflow=uniform --set rotor.blades=2 --set time.end=0.05 \
+  --out "$scratch/uniform" --quiet
 check paper paper --end 0.02 --nodes 7 --jobs 2 --no-report --out "$scratch/paper"
 check sweep sweep "$scratch/sweep.toml" --out "$scratch/sweep" --jobs 2 --quiet
 check care care tests/data/carex/carex_1_6.json --out "$scratch/care.json"
