@@ -340,16 +340,6 @@ TEST(BladeCount, ArrowSolveAndJacobianWithThreeBlades) {
   testing::expect_jacobian_matches_differences(rotor, x, Eigen::Vector2d(0.5, 0.1), 1e-3);
 }
 
-struct SpeedTrace final : Recorder {
-  std::vector<double> time, speed, climb_rate;
-  void record(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>&) override {
-    time.push_back(t);
-    speed.push_back(x[state_index::kAngularVelocity]);
-    climb_rate.push_back(x[state_index::kClimbRate]);
-  }
-};
-
 // The SDRE controller (docs/model.md §10) designs on the N_b-blade model through the Dynamics
 // interface: on a new configuration's model (stiffening, blade elements with BEMT) with three
 // blades it brings the speed into ±2 % of 80 rad/s within 1 s from rest and keeps reducing the
@@ -362,7 +352,7 @@ TEST(BladeCount, SdreTracksTheSpeedOfAThreeBladedRotor) {
   const auto plant = make_discretization(config.parameters, config.discretization);
   ASSERT_EQ(plant->num_blades(), 3);
   const auto controller = make_controller(config, *plant, {});
-  SpeedTrace trace;
+  testing::HubTrace trace;
   const RunOutcome outcome = run_case(config, *plant, *controller, trace);
   ASSERT_TRUE(outcome.simulation.ok()) << outcome.simulation.message;
   ASSERT_NEAR(trace.time.back(), 3.0, 1e-9);

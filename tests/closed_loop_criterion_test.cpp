@@ -19,6 +19,7 @@
 #include "rotorbeam/control/sdre_controller.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/study/run.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -26,37 +27,29 @@ namespace {
 constexpr double kReference = 80.0;  // ω_d [rad/s]
 constexpr double kEnd = 10.0;        // [s]
 
-struct Trace final : Recorder {
-  std::vector<double> time, speed, climb_rate;
-  void record(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>&) override {
-    time.push_back(t);
-    speed.push_back(x[state_index::kAngularVelocity]);
-    climb_rate.push_back(x[state_index::kClimbRate]);
-  }
-  // The mean of `values` over the samples with a ≤ t ≤ b.
-  double mean(const std::vector<double>& values, double a, double b) const {
-    double sum = 0.0;
-    int count = 0;
-    for (std::size_t i = 0; i < time.size(); ++i) {
-      if (time[i] >= a - 1e-9 && time[i] <= b + 1e-9) {
-        sum += values[i];
-        ++count;
-      }
+// The mean climb rate [m/s] over the samples of `trace` with a ≤ t ≤ b.
+double mean_climb_rate(const testing::HubTrace& trace, double a, double b) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < trace.time.size(); ++i) {
+    if (trace.time[i] >= a - 1e-9 && trace.time[i] <= b + 1e-9) {
+      sum += trace.climb_rate[i];
+      ++count;
     }
-    EXPECT_GT(count, 0);
-    return sum / count;
   }
-  // The largest relative speed error over a ≤ t ≤ b.
-  double worst_error(double a, double b) const {
-    double worst = 0.0;
-    for (std::size_t i = 0; i < time.size(); ++i) {
-      if (time[i] >= a - 1e-9 && time[i] <= b + 1e-9)
-        worst = std::max(worst, std::abs(speed[i] - kReference) / kReference);
-    }
-    return worst;
+  EXPECT_GT(count, 0);
+  return sum / count;
+}
+
+// The largest relative speed error over a ≤ t ≤ b.
+double worst_error(const testing::HubTrace& trace, double a, double b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < trace.time.size(); ++i) {
+    if (trace.time[i] >= a - 1e-9 && trace.time[i] <= b + 1e-9)
+      worst = std::max(worst, std::abs(trace.speed[i] - kReference) / kReference);
   }
-};
+  return worst;
+}
 
 void expect_the_criterion(const std::string& inflow, const std::vector<std::string>& mesh) {
   // The configuration of the docs' commands: examples/finite_difference.toml's paper beam
@@ -76,7 +69,7 @@ void expect_the_criterion(const std::string& inflow, const std::vector<std::stri
   SimulationOptions options;
   options.time = config.time;
   options.time.end = kEnd;
-  Trace trace;
+  testing::HubTrace trace;
   const SimulationSummary summary =
       simulate(*plant, *controller, initial_state(*plant, config.initial), options, trace);
   ASSERT_TRUE(summary.ok()) << summary.message;
@@ -84,10 +77,10 @@ void expect_the_criterion(const std::string& inflow, const std::vector<std::stri
   // The speed error: the worst of each second of the last half shrinks, and the end is below
   // 0.2 %.
   for (double t = 5.0; t < kEnd - 0.5; t += 1.0) {
-    EXPECT_LT(trace.worst_error(t + 1.0, t + 2.0), trace.worst_error(t, t + 1.0))
+    EXPECT_LT(worst_error(trace, t + 1.0, t + 2.0), worst_error(trace, t, t + 1.0))
         << inflow << ": the speed error grows after t = " << t << " s";
   }
-  EXPECT_LT(trace.worst_error(kEnd - 0.01, kEnd), 0.002) << inflow;
+  EXPECT_LT(worst_error(trace, kEnd - 0.01, kEnd), 0.002) << inflow;
 
   // The climb rate against the steady one at ω_d. The heave settles like e^{−t/τ} (τ ≈ 1–3 s:
   // the thrust's slope in the climb rate against the rotor's mass), so the limit of three
@@ -98,9 +91,9 @@ void expect_the_criterion(const std::string& inflow, const std::vector<std::stri
   // (docs/validation.md).
   const double steady = steady_climb_rate(*plant, kReference);
   ASSERT_LT(steady, 0.0) << "80 rad/s is below this rotor's hover speed with blade elements";
-  const double m1 = trace.mean(trace.climb_rate, 7.5, 8.0);
-  const double m2 = trace.mean(trace.climb_rate, 8.5, 9.0);
-  const double m3 = trace.mean(trace.climb_rate, 9.5, 10.0);
+  const double m1 = mean_climb_rate(trace, 7.5, 8.0);
+  const double m2 = mean_climb_rate(trace, 8.5, 9.0);
+  const double m3 = mean_climb_rate(trace, 9.5, 10.0);
   const double d1 = m2 - m1, d2 = m3 - m2;
   const double ratio = d2 / d1;
   ASSERT_GT(ratio, 0.0) << inflow << ": the climb rate does not settle monotonically";
@@ -109,7 +102,7 @@ void expect_the_criterion(const std::string& inflow, const std::vector<std::stri
   std::printf(
       "%s: speed error %.4f %% at 10 s; climb rate %.5f m/s at 10 s, tends to %.5f m/s "
       "(ratio %.3f per 1 s); hover analysis %.5f m/s\n",
-      inflow.c_str(), 100.0 * trace.worst_error(kEnd - 0.01, kEnd), trace.climb_rate.back(), limit,
+      inflow.c_str(), 100.0 * worst_error(trace, kEnd - 0.01, kEnd), trace.climb_rate.back(), limit,
       ratio, steady);
   EXPECT_NEAR(limit, steady, 0.01 * std::abs(steady))
       << inflow << ": ḣ → " << limit << " m/s, the hover analysis says " << steady << " m/s";

@@ -14,6 +14,7 @@
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/discretization.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -44,8 +45,9 @@ double thrust(InflowKind inflow, int nodes, int tip_points) {
   return hover_point(*system, 80.0, 0.0).thrust;
 }
 
+// The order of convergence seen in three results on grids refined by 2 each time.
 double observed_order(double coarse, double medium, double fine) {
-  return std::log2((coarse - medium) / (medium - fine));
+  return testing::observed_order(coarse - medium, medium - fine);
 }
 
 TEST(TipLoadPoints, BemtThrustConvergesAtSecondOrderWhereTheNodesDoNot) {
@@ -96,23 +98,7 @@ TEST(TipLoadPoints, StateJacobianMatchesFiniteDifferences) {
     x[state_index::beam_coordinate(k)] = shape[k];
     x[state_index::beam_velocity(k)] = 0.3 * shape[k] * (k % 2 == 0 ? 1.0 : -1.0);
   }
-  Eigen::VectorXd u(2);
-  u << 0.0, 2.0;
-  auto w = system->make_workspace();
-  Eigen::MatrixXd jacobian(n, n);
-  system->state_jacobian(x, u, jacobian, *w);
-  Eigen::VectorXd plus(n), minus(n);
-  for (int j = 0; j < n; ++j) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    system->derivative(xp, u, plus, *w);
-    system->derivative(xm, u, minus, *w);
-    const Eigen::VectorXd column = (plus - minus) / (2.0 * h);
-    EXPECT_LE((jacobian.col(j) - column).norm(), 1e-6 * std::max(1.0, column.norm()))
-        << "column " << j;
-  }
+  testing::expect_jacobian_matches_differences(*system, x, Eigen::Vector2d(0.0, 2.0));
 }
 
 TEST(TipLoadPoints, RefusesBadCountsAndTheAssumedModes) {

@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "rotorbeam/model/assumed_modes_beam.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/finite_difference_beam.hpp"
 #include "rotorbeam/model/mode_shapes.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
+#include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam::testing {
 
@@ -36,6 +38,17 @@ inline Eigen::VectorXd excited_state(const Dynamics& system) {
     x[state_index::beam_velocity(k)] = 0.05 * std::sin(k + 1.0);
   return x;
 }
+
+/// Records the hub's speed θ̇ [rad/s] and climb rate ḣ [m/s] at each output time [s].
+struct HubTrace final : Recorder {
+  std::vector<double> time, speed, climb_rate;
+  void record(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>&) override {
+    time.push_back(t);
+    speed.push_back(x[state_index::kAngularVelocity]);
+    climb_rate.push_back(x[state_index::kClimbRate]);
+  }
+};
 
 /// (β_i L)² √(EI / (ρA L⁴)), the cantilever's i-th natural frequency [rad/s].
 inline double analytic_cantilever_frequency(const Parameters& p, int mode_number) {

@@ -129,21 +129,15 @@ void FiniteDifferenceBeam::set_up_load_grid(int tip_points) {
   node_grid_index_.resize(num_coordinates_);
   for (Eigen::Index g = 0; g < size; ++g) {
     const double position = grid_points_[g] / node_spacing_;
-    int left = std::clamp(static_cast<int>(std::floor(position)), 0, num_nodes_ - 2);
-    double fraction = position - left;
-    if (fraction < 1e-9) fraction = 0.0;  // the node on the left itself
-    if (fraction > 1.0 - 1e-9) {          // the node on the right itself
-      ++left;
-      fraction = 0.0;
+    const int nearest = static_cast<int>(std::lround(position));
+    if (std::abs(position - nearest) < 1e-9) {                 // node `nearest` (0-based) itself
+      grid_left_node_[g] = std::min(nearest, num_nodes_ - 2);  // the tip node: 1 of the way
+      grid_fraction_[g] = nearest - grid_left_node_[g];
+      if (nearest >= 1) node_grid_index_[nearest - 1] = static_cast<int>(g);
+    } else {
+      grid_left_node_[g] = static_cast<int>(std::floor(position));
+      grid_fraction_[g] = position - grid_left_node_[g];
     }
-    if (left > num_nodes_ - 2) {  // the tip node
-      left = num_nodes_ - 2;
-      fraction = 1.0;
-    }
-    grid_left_node_[g] = left;
-    grid_fraction_[g] = fraction;
-    if (fraction == 0.0 && left >= 1) node_grid_index_[left - 1] = static_cast<int>(g);
-    if (fraction == 1.0) node_grid_index_[left] = static_cast<int>(g);
   }
   node_load_scale_.resize(num_coordinates_);
   for (int k = 0; k < num_coordinates_; ++k)

@@ -124,9 +124,8 @@ HubBeamSystem::HubBeamSystem(const Parameters& parameters,
   sin_alpha_ = std::sin(parameters_.angle_of_attack);
   cos_alpha_ = std::cos(parameters_.angle_of_attack);
   // N_b identical blades deflecting alike (docs/model.md (D74)): the hub rows carry N_b blades.
-  num_blades_ = aerodynamics_->num_blades();
-  assert(num_blades_ >= 1);
-  blades_ = num_blades_;
+  blades_ = aerodynamics_->num_blades();
+  assert(blades_ >= 1.0);
   total_mass_ = parameters_.hub_mass + blades_ * parameters_.beam_mass();
   stiffened_ = parameters_.centrifugal_stiffening;
 }

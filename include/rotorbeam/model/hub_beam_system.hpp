@@ -28,7 +28,7 @@ class HubBeamSystem : public Dynamics {
  public:
   const Parameters& parameters() const override { return parameters_; }
   int num_beam_coordinates() const override { return num_coordinates_; }
-  int num_blades() const override { return num_blades_; }
+  int num_blades() const override { return aerodynamics_->num_blades(); }
   const AerodynamicModel& aerodynamics() const { return *aerodynamics_; }
 
   /// Scratch vectors sized for this system, and the trim's sparse LU factorization.
@@ -159,8 +159,7 @@ class HubBeamSystem : public Dynamics {
                           Eigen::Ref<Eigen::VectorXd> forces, Workspace& workspace) const;
 
   double sin_alpha_ = 0, cos_alpha_ = 0;
-  int num_blades_ = 1;     ///< N_b, from the aerodynamic model (D74)
-  double blades_ = 1.0;    ///< N_b as a factor [-]
+  double blades_ = 1.0;    ///< N_b, from the aerodynamic model, as a factor [-] (D74)
   double total_mass_ = 0;  ///< m_H + N_b m_b [kg]
   // Constant parts of the hub Schur complement: N_b Cᵀ M_cc⁻¹ C with C = [cos α m_c, −sin α s_c].
   double schur_hh_ = 0, schur_ht_ = 0, schur_tt_ = 0;
