@@ -65,7 +65,11 @@ target_link_libraries(rotorbeam_care PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRA
 # model: parameters, air loads, quadrature, mode shapes, the Dynamics interface, the hub–beam
 # equations and both discretizations. Eigen only; reads and writes no files.
 rotorbeam_module(model model)
-target_link_libraries(rotorbeam_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(rotorbeam_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt m)
+# The loops over the load grid's stations call libmvec's vector elementary functions
+# (src/model/vector_math.hpp): OpenMP's simd directives without its runtime, and no errno.
+set_source_files_properties(src/model/blade_element_grid.cpp src/model/bemt_batch.cpp
+  PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")
 
 # control: the controller interface, SDRE options and controller, the factory.
 rotorbeam_module(control control)

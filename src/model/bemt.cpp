@@ -7,12 +7,18 @@
 #include <numbers>
 #include <string>
 
+#include "model/bemt_acceptance.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/momentum_inflow.hpp"
 #include "rotorbeam/model/root_finding.hpp"
 
 namespace rotorbeam {
 namespace {
+
+using bemt_acceptance::curvature_between;
+using bemt_acceptance::kCurvatureFloor;
+using bemt_acceptance::kCurvatureSafety;
+using bemt_acceptance::kFastSteps;
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
@@ -218,28 +224,6 @@ class AnnulusResidual {
   double tip_exponent_;            ///< (N_b/2)(R − r_s)/r_s [-]
   double root_exponent_;           ///< (N_b/2)(r_s − R_root)/R_root [-]
 };
-
-// The fast path's acceptance (bemt.hpp): after one Newton step δ from x, the error is
-// |G_φφ(ξ)/(2 G_φ(x))| δ² for some ξ between x and the root. K, the curvature estimated from
-// the slopes of the last two evaluations (at most a time step's change of φ apart, about
-// 1e-5 rad, so it is G_φφ's value within that of x), is taken at least kCurvatureFloor (the
-// G_φφ/G_φ of U_t sin φ alone is tan φ; the momentum term's √ adds O(1) near zero thrust)
-// and kCurvatureSafety times over: a step is accepted when kCurvatureSafety K δ² ≤ the
-// tolerance, i.e. |δ| ≲ 1.6e-7 rad at 1e-13 rad. Slopes closer than kCurvatureInterval give
-// no estimate (their difference would be round-off).
-constexpr double kCurvatureSafety = 4.0;
-constexpr double kCurvatureFloor = 1.0;       // [1/rad]
-constexpr double kCurvatureInterval = 1e-12;  // [rad]
-constexpr int kFastSteps = 3;                 // Newton steps before the bracketed solve
-
-// |ΔG_φ/Δφ| / (2|G_φ|) between (a0, s0) and (a1, s1) [1/rad], NaN when they are too close.
-double curvature_between(double a0, double s0, double a1, double s1) {
-  const double d = a1 - a0;
-  if (!(std::abs(d) > kCurvatureInterval) || !std::isfinite(s0)) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  return std::abs(s1 - s0) / (2.0 * std::abs(d * s1));
-}
 
 // The answer of a solve whose last evaluation was at x and whose root is x + step: that
 // evaluation's sin, cos and coefficients (in `angle`) carried across the step.

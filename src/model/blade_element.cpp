@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/format.hpp"
+#include "model/blade_element_detail.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/bemt.hpp"
 #include "rotorbeam/model/momentum_inflow.hpp"
@@ -15,20 +16,15 @@ namespace rotorbeam {
 
 namespace {
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
-// A station closer to the tip than this fraction of R is solved just inside it: F = 0 at the
-// tip itself, and the BEMT loads tend to their limit like √(R − r) (bemt.hpp).
-constexpr double kTipOffset = 1e-10;
+using blade_element_detail::kBemtTolerance;
+using blade_element_detail::kTipOffset;
+using blade_element_detail::rethrow_at_station;
 }  // namespace
 
-namespace {
-// A RunError of the polar (an angle outside a table) or of the station's BEMT solve, with the
-// station added (the simulation adds the time).
-[[noreturn, gnu::cold, gnu::noinline]] void rethrow_at_station(const RunError& error, double x,
-                                                               double radius) {
+void blade_element_detail::rethrow_at_station(const RunError& error, double x, double radius) {
   throw RunError("blade element at x = " + format_number(x) + " m (" + format_number(radius) +
                  " m from the axis): " + error.what());
 }
-}  // namespace
 
 BladeElementAerodynamics::BladeElementAerodynamics(double air_density, double chord, double pitch,
                                                    double hub_radius, double length,
@@ -44,6 +40,7 @@ BladeElementAerodynamics::BladeElementAerodynamics(double air_density, double ch
       polar_(std::move(polar)),
       options_(options) {
   if (!polar_) polar_ = std::make_shared<FlatPlatePolar>();
+  linear_polar_ = dynamic_cast<const LinearPolar*>(polar_.get());
   if (options_.num_blades < 1) {
     throw InputError("rotor.blades = " + std::to_string(options_.num_blades) +
                      ": a rotor needs at least 1 blade");
@@ -162,7 +159,7 @@ BemtAngle BladeElementAerodynamics::bemt_angle(double x, double tangential, doub
                                                InflowStart& warm_start) const {
   const BemtSection section = bemt_section(x, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
-  bemt.angle_tolerance = 1e-13;
+  bemt.angle_tolerance = kBemtTolerance;
   return solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
 }
 
@@ -197,7 +194,7 @@ BladeElementAerodynamics::StationState BladeElementAerodynamics::station(double 
   }
   const BemtSection section = bemt_section(x, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
-  bemt.angle_tolerance = 1e-13;
+  bemt.angle_tolerance = kBemtTolerance;
   const BemtSolution s = solve_bemt_section(section, *polar_, bemt);
   element(x, tangential, vertical + s.induced_velocity, nullptr, &state);
   state.induced_velocity = s.induced_velocity;
@@ -324,30 +321,12 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     const Eigen::Ref<const Eigen::VectorXd>& vertical, double climb_rate, double warm_start,
     StationLoadBuffers buffers) const {
   const double area = disc_area();
-  const double blades = options_.num_blades;
   const Eigen::Index size = stations.size();
   const bool keep = buffers.loads.size() >= static_cast<std::size_t>(size) &&
                     buffers.by_inflow.size() >= static_cast<std::size_t>(size);
   // One pass over the stations: T(v) and T'(v) (and the loads when kept).
   const auto thrust_and_slope = [&](double v, double& slope) {
-    double total = 0.0, by_inflow = 0.0;
-    SectionLoads by_wind;
-    for (Eigen::Index g = 0; g < size; ++g) {
-      SectionLoads l;
-      try {
-        l = element_by_wind(stations[g], tangential[g], vertical[g] + v, by_wind);
-      } catch (const RunError& error) {
-        rethrow_at_station(error, stations[g], hub_radius_ + stations[g]);
-      }
-      total += weights[g] * l.lift;
-      by_inflow += weights[g] * by_wind.lift;
-      if (keep) {
-        buffers.loads[g] = l;
-        buffers.by_inflow[g] = by_wind;
-      }
-    }
-    slope = blades * by_inflow;
-    return blades * total;
+    return thrust_pass(stations, weights, tangential, vertical, v, buffers, slope);
   };
   double thrust = 0.0, thrust_by_inflow = 0.0;
   MomentumInflow m;

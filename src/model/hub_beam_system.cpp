@@ -170,15 +170,15 @@ std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace&
     workspace.inflow_start = inflow;
     loads_given = workspace.inflow.loads_given;
   }
+  if (!loads_given) {
+    aerodynamics_->grid_loads(grid_points_, workspace.grid_tangential, workspace.grid_vertical,
+                              inflow, workspace.grid_inflow_start, workspace.grid_loads);
+  }
   double lift_total = 0.0;
   double drag_moment = 0.0;
   for (Eigen::Index g = 0; g < grid_points_.size(); ++g) {
     const double arm = parameters_.hub_radius + grid_points_[g];
-    const SectionLoads loads =
-        loads_given ? workspace.grid_loads[static_cast<std::size_t>(g)]
-                    : aerodynamics_->station_loads(grid_points_[g], workspace.grid_tangential[g],
-                                                   workspace.grid_vertical[g] + inflow,
-                                                   workspace.grid_inflow_start[g]);
+    const SectionLoads& loads = workspace.grid_loads[static_cast<std::size_t>(g)];
     lift_total += grid_weights_[g] * loads.lift;
     drag_moment += grid_weights_[g] * arm * loads.drag;
     workspace.grid_normal[g] = grid_weights_[g] * loads.normal;

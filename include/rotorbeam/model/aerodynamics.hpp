@@ -97,6 +97,21 @@ class AerodynamicModel {
     return load_derivatives(x, tangential_speed, vertical_speed);
   }
 
+  /// station_loads at every station of the load grid at once (the time loop's call): loads[g]
+  /// at x_g = stations[g] [m], U_t = tangential[g] and U_p = vertical[g] + inflow [m/s], from
+  /// and updating warm_starts[g] (each span of the grid's size). Equal to the calls one station
+  /// at a time to round-off; the default makes them, the blade element evaluates the stations
+  /// together (vectorized). No allocation.
+  virtual void grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                          const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                          const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                          std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const {
+    for (Eigen::Index g = 0; g < stations.size(); ++g) {
+      const auto k = static_cast<std::size_t>(g);
+      loads[k] = station_loads(stations[g], tangential[g], vertical[g] + inflow, warm_starts[k]);
+    }
+  }
+
   /// Whether the loads need a rotor-level induced velocity solved first (uniform_inflow);
   /// then loads() are called with U_p + v_i.
   virtual bool has_uniform_inflow() const { return false; }

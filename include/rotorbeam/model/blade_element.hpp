@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <span>
 
 #include "rotorbeam/model/aerodynamics.hpp"
 #include "rotorbeam/model/bemt.hpp"
@@ -87,6 +88,12 @@ class BladeElementAerodynamics final : public AerodynamicModel {
                                double climb_rate, double warm_start,
                                StationLoadBuffers buffers) const override;
   using AerodynamicModel::uniform_inflow;
+  /// Vectorized over the stations with the linear polar (blade_element_grid.cpp); another
+  /// polar, or root loss with BEMT, one station at a time.
+  void grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                  const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                  const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                  std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const override;
 
   /// Everything about one station, for hover output: φ, v_i, α_e, C_L, C_D, F, f_z, f_t.
   struct StationState {
@@ -128,6 +135,17 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   SectionLoads element_at_angle(double tangential_speed, double sin_inflow_angle,
                                 double cos_inflow_angle, const PolarCoefficients& c) const;
 
+  /// Whether grid_loads and thrust_pass take the vectorized loops (blade_element_grid.cpp).
+  bool grid_vectorized() const;
+  /// One pass of the uniform inflow's Newton iteration (D70) at inflow v_i [m/s]: returns
+  /// T(v_i) = N_b Σ W_g f_z,g [N] and sets slope = ∂T/∂v_i [N·s/m]; the loads and their ∂/∂v_i
+  /// go to `buffers` when they have the grid's size.
+  double thrust_pass(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                     const Eigen::Ref<const Eigen::VectorXd>& weights,
+                     const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                     const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                     StationLoadBuffers buffers, double& slope) const;
+
   double air_density_;  ///< ρ_f [kg/m³]
   double chord_;        ///< c [m]
   double pitch_;        ///< α, the root's pitch (= the paper's angle of attack) [rad]
@@ -135,6 +153,7 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   double hub_radius_;  ///< r [m]
   double length_;      ///< L [m]
   std::shared_ptr<const Polar> polar_;
+  const LinearPolar* linear_polar_ = nullptr;  ///< polar_ when it is linear (inlined), else null
   BladeElementOptions options_;
 };
 

@@ -77,6 +77,9 @@ class LinearPolar final : public Polar {
 
   double lift_curve_slope() const { return lift_curve_slope_; }  ///< a [1/rad]
   double zero_lift_angle() const { return zero_lift_angle_; }    ///< α_0 [rad]
+  double drag_constant() const { return drag_constant_; }        ///< c_d0 [-]
+  double drag_linear() const { return drag_linear_; }            ///< c_d1 [1/rad]
+  double drag_quadratic() const { return drag_quadratic_; }      ///< c_d2 [1/rad²]
 
  private:
   double lift_curve_slope_;  ///< a [1/rad]

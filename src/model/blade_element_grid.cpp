@@ -1,0 +1,248 @@
+// The blade element at every station of the load grid at once (the time loop): the loads
+// with no or uniform inflow (D65)–(D66), the uniform inflow's thrust pass (D70) and the BEMT
+// fast path (D72, bemt_batch.cpp), as loops over chunks of stations that GCC vectorizes
+// (station_batch.hpp, vector_math.hpp). Only the linear polar is inlined; another polar, the
+// test-only φ = 0, and any station the loops do not take go through the one-station code of
+// blade_element.cpp, which gives the same answer to round-off and the same errors.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "model/blade_element_detail.hpp"
+#include "model/station_batch.hpp"
+#include "model/vector_math.hpp"
+#include "rotorbeam/errors.hpp"
+#include "rotorbeam/model/blade_element.hpp"
+
+namespace rotorbeam {
+namespace {
+
+using blade_element_detail::kBemtTolerance;
+using blade_element_detail::kTipOffset;
+using blade_element_detail::rethrow_at_station;
+using station_batch::kChunk;
+using station_batch::LinearSection;
+
+// What the element's loops need besides the speeds.
+struct ElementConstants {
+  double dynamic = 0.0;                     ///< ½ρ_f c [kg/m²]
+  double pitch = 0.0;                       ///< θ at the root [rad]
+  double twist = 0.0;                       ///< θ(L) − θ(0) [rad]
+  double length = 1.0;                      ///< L [m]
+  double cos_pitch = 1.0, sin_pitch = 0.0;  ///< of the root's pitch α (f_n, (D15))
+  LinearSection polar;
+};
+ElementConstants make_element_constants(double air_density, double chord, double pitch,
+                                        double twist, double length, double sin_pitch,
+                                        double cos_pitch, const LinearPolar& polar) {
+  ElementConstants e;
+  e.dynamic = 0.5 * air_density * chord;
+  e.pitch = pitch;
+  e.twist = twist;
+  e.length = length;
+  e.cos_pitch = cos_pitch;
+  e.sin_pitch = sin_pitch;
+  e.polar = {polar.lift_curve_slope(), polar.zero_lift_angle(), polar.drag_constant(),
+             polar.drag_linear(), polar.drag_quadratic()};
+  return e;
+}
+
+// One chunk's loads (and with kByWind their ∂/∂w) at w = U_p + v_i: element() of
+// blade_element.cpp for U_t > 0, φ = atan(w/U_t), W = √(U_t² + w²). `fine` is false where the
+// one-station code must take the station (U_t ≤ 0, W out of range, a non-finite angle).
+struct ElementChunk {
+  double lift[kChunk], drag[kChunk], normal[kChunk];
+  double lift_by_wind[kChunk], drag_by_wind[kChunk], normal_by_wind[kChunk];
+  std::int64_t fine[kChunk];  // as wide as a double (station_batch.hpp)
+};
+// The chunk's stations x [m], speeds U_t and w [m/s], kChunk of each (padded).
+struct ChunkSpeeds {
+  double x[kChunk], tangential[kChunk], wind[kChunk];
+};
+// Stations [begin, begin + n) of the grid into `c`, w = U_p + v_i, padded with the last.
+void gather(const Eigen::Ref<const Eigen::VectorXd>& stations,
+            const Eigen::Ref<const Eigen::VectorXd>& tangential,
+            const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow, Eigen::Index begin,
+            int n, ChunkSpeeds& c) {
+  for (int i = 0; i < kChunk; ++i) {
+    const Eigen::Index g = begin + std::min(i, n - 1);
+    c.x[i] = stations[g];
+    c.tangential[i] = tangential[g];
+    c.wind[i] = vertical[g] + inflow;
+  }
+}
+
+template <bool kByWind>
+void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk& out) {
+  const double* x = c.x;
+  const double* tangential = c.tangential;
+  const double* wind = c.wind;
+  double phi[kChunk];
+#pragma omp simd
+  for (int i = 0; i < kChunk; ++i) phi[i] = wind[i] / tangential[i];
+#pragma omp simd
+  for (int i = 0; i < kChunk; ++i) phi[i] = std::atan(phi[i]);
+  const LinearSection& p = e.polar;
+#pragma omp simd
+  for (int i = 0; i < kChunk; ++i) {
+    const double u = tangential[i], w = wind[i];
+    const double speed2 = u * u + w * w;
+    const double speed = std::sqrt(speed2);                             // W [m/s]
+    const double alpha = e.pitch + e.twist * x[i] / e.length - phi[i];  // section_pitch(x) − φ
+    const double lift = p.lift_slope * (alpha - p.zero_lift_angle);
+    const double drag = p.drag0 + (p.drag1 + p.drag2 * alpha) * alpha;
+    const double z = lift * u - drag * w;
+    const double t = lift * w + drag * u;
+    out.lift[i] = e.dynamic * speed * z;
+    out.drag[i] = e.dynamic * speed * t;
+    out.normal[i] = out.lift[i] * e.cos_pitch + out.drag[i] * e.sin_pitch;
+    out.fine[i] = (u > 0.0) & (speed > 1e-150) & (speed < 1e150) &
+                  (std::abs(alpha) < std::numeric_limits<double>::infinity());
+    if constexpr (kByWind) {
+      // ∂W/∂w = w/W, ∂α_e/∂w = −U_t/W² (element_by_wind).
+      const double drag_slope = p.drag1 + 2.0 * p.drag2 * alpha;
+      const double w_p = w / speed, alpha_p = -u / speed2;
+      out.lift_by_wind[i] =
+          e.dynamic * (w_p * z + speed * ((p.lift_slope * u - drag_slope * w) * alpha_p - drag));
+      out.drag_by_wind[i] =
+          e.dynamic * (w_p * t + speed * ((p.lift_slope * w + drag_slope * u) * alpha_p + lift));
+      out.normal_by_wind[i] = out.lift_by_wind[i] * e.cos_pitch + out.drag_by_wind[i] * e.sin_pitch;
+    }
+  }
+}
+
+}  // namespace
+
+bool BladeElementAerodynamics::grid_vectorized() const {
+  return linear_polar_ != nullptr && !options_.zero_inflow_angle &&
+         !(options_.inflow == InflowKind::bem && options_.root_loss);
+}
+
+void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                                          const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                                          const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                                          double inflow, std::span<InflowStart> warm_starts,
+                                          std::span<SectionLoads> loads) const {
+  if (!grid_vectorized()) {
+    AerodynamicModel::grid_loads(stations, tangential, vertical, inflow, warm_starts, loads);
+    return;
+  }
+  const ElementConstants e =
+      make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
+                             cos_pitch_, *linear_polar_);
+  const double tip_radius = rotor_radius() * (1.0 - kTipOffset);
+  const auto size = static_cast<int>(stations.size());
+  for (int begin = 0; begin < size; begin += kChunk) {
+    const int n = std::min(kChunk, size - begin);
+    ChunkSpeeds c;
+    gather(stations, tangential, vertical, inflow, begin, n, c);
+    const auto one_station = [&](int i) {
+      const auto g = static_cast<std::size_t>(begin + i);
+      loads[g] = station_loads(c.x[i], c.tangential[i], c.wind[i], warm_starts[g]);
+    };
+    if (options_.inflow != InflowKind::bem) {
+      ElementChunk out;
+      element_chunk<false>(e, c, out);
+      for (int i = 0; i < n; ++i) {
+        if (out.fine[i]) {
+          loads[static_cast<std::size_t>(begin + i)] = {out.lift[i], out.drag[i], out.normal[i]};
+        } else {
+          one_station(i);
+        }
+      }
+      continue;
+    }
+    // BEMT (D68): the annuli of bemt_section(), solved together; their loads (D65)–(D66) at
+    // φ as element_at_angle(): W = U_t/cos φ.
+    double radius[kChunk], pitch[kChunk];
+    for (int i = 0; i < kChunk; ++i) {
+      radius[i] = std::min(hub_radius_ + c.x[i], tip_radius);
+      pitch[i] = section_pitch(c.x[i]);
+    }
+    station_batch::BemtChunk chunk;
+    chunk.size = n;
+    chunk.radius = radius;
+    chunk.pitch = pitch;
+    chunk.tangential_speed = c.tangential;
+    chunk.climb_speed = c.wind;
+    chunk.num_blades = options_.num_blades;
+    chunk.rotor_radius = rotor_radius();
+    chunk.chord = chord_;
+    chunk.air_density = air_density_;
+    chunk.tip_loss = options_.tip_loss;
+    chunk.angle_tolerance = kBemtTolerance;
+    chunk.polar = e.polar;
+    station_batch::BemtChunkAnswer answer;
+    station_batch::solve_bemt_chunk(chunk, warm_starts.data() + begin, answer);
+    for (int i = 0; i < n; ++i) {
+      if (!answer.accepted[i]) {
+        one_station(i);
+        continue;
+      }
+      const double cos_phi = answer.cos_phi[i], sin_phi = answer.sin_phi[i];
+      const double lift = answer.lift_coefficient[i], drag = answer.drag_coefficient[i];
+      const double q = e.dynamic * c.tangential[i] * c.tangential[i] / (cos_phi * cos_phi);
+      SectionLoads& l = loads[static_cast<std::size_t>(begin + i)];
+      l.lift = q * (lift * cos_phi - drag * sin_phi);
+      l.drag = q * (lift * sin_phi + drag * cos_phi);
+      l.normal = l.lift * e.cos_pitch + l.drag * e.sin_pitch;
+    }
+  }
+}
+
+double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                                             const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                             const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                                             const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                                             double inflow, StationLoadBuffers buffers,
+                                             double& slope) const {
+  const Eigen::Index size = stations.size();
+  const bool keep = buffers.loads.size() >= static_cast<std::size_t>(size) &&
+                    buffers.by_inflow.size() >= static_cast<std::size_t>(size);
+  double total = 0.0, by_inflow = 0.0;
+  const auto add = [&](Eigen::Index g, const SectionLoads& l, const SectionLoads& by_wind) {
+    total += weights[g] * l.lift;
+    by_inflow += weights[g] * by_wind.lift;
+    if (keep) {
+      buffers.loads[static_cast<std::size_t>(g)] = l;
+      buffers.by_inflow[static_cast<std::size_t>(g)] = by_wind;
+    }
+  };
+  const auto one_station = [&](Eigen::Index g) {
+    SectionLoads by_wind;
+    try {
+      add(g, element_by_wind(stations[g], tangential[g], vertical[g] + inflow, by_wind), by_wind);
+    } catch (const RunError& error) {
+      rethrow_at_station(error, stations[g], hub_radius_ + stations[g]);
+    }
+  };
+  if (!grid_vectorized()) {
+    for (Eigen::Index g = 0; g < size; ++g) one_station(g);
+  } else {
+    const ElementConstants e =
+        make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
+                               cos_pitch_, *linear_polar_);
+    for (Eigen::Index begin = 0; begin < size; begin += kChunk) {
+      const int n = static_cast<int>(std::min<Eigen::Index>(kChunk, size - begin));
+      ChunkSpeeds c;
+      gather(stations, tangential, vertical, inflow, begin, n, c);
+      ElementChunk out;
+      element_chunk<true>(e, c, out);
+      for (int i = 0; i < n; ++i) {
+        if (out.fine[i]) {
+          add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
+              {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]});
+        } else {
+          one_station(begin + i);
+        }
+      }
+    }
+  }
+  slope = options_.num_blades * by_inflow;
+  return options_.num_blades * total;
+}
+
+}  // namespace rotorbeam

@@ -1,0 +1,162 @@
+// The blade element's loads on the whole load grid at once (BladeElementAerodynamics::
+// grid_loads, vectorized over chunks of stations: blade_element_grid.cpp, bemt_batch.cpp)
+// against the same loads one station at a time (station_loads), which the rest of the suite
+// checks against closed forms and momentum theory. They must agree to the BEMT tolerance
+// along a trajectory of warm-started evaluations, for every grid size (full chunks, a
+// partial one, a single station), with and without twist, tip loss and several blades, and
+// where stations leave the vectorized loops (a root not turning forward, a descent in the
+// vortex-ring state, a Newton step that is not accepted at once). Errors are the same.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "rotorbeam/errors.hpp"
+#include "rotorbeam/model/blade_element.hpp"
+
+namespace rotorbeam {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr double kHubRadius = 0.1;  // [m]
+constexpr double kLength = 1.0;     // [m]
+
+struct Case {
+  InflowKind inflow;
+  int blades;
+  double twist;  // [rad]
+  bool tip_loss;
+  int stations;
+};
+
+std::string describe(const Case& c) {
+  return std::string(to_string(c.inflow)) + ", N_b = " + std::to_string(c.blades) +
+         ", twist = " + std::to_string(c.twist / kDegree) + " deg, tip loss " +
+         (c.tip_loss ? "on" : "off") + ", " + std::to_string(c.stations) + " stations";
+}
+
+BladeElementAerodynamics make_model(const Case& c) {
+  BladeElementOptions o;
+  o.inflow = c.inflow;
+  o.num_blades = c.blades;
+  o.twist = c.twist;
+  o.tip_loss = c.tip_loss;
+  return BladeElementAerodynamics(
+      1.2, 0.025, 8.0 * kDegree, kHubRadius, kLength,
+      std::make_shared<LinearPolar>(5.73, -1.0 * kDegree, 0.01, 0.002, 1.0), o);
+}
+
+// Station g of `size`, the tip included, and the section speeds of a rotor at Ω [rad/s]
+// climbing at V [m/s] with a flapping beam (phase t [s]): U_t = (r + x)Ω − v̇ sin α,
+// U_p = V + v̇ cos α (docs/model.md (D3)), v̇ growing along the span.
+struct Grid {
+  Eigen::VectorXd x, tangential, vertical;
+};
+Grid grid_at(int size, double spin, double climb, double t) {
+  Grid grid{Eigen::VectorXd(size), Eigen::VectorXd(size), Eigen::VectorXd(size)};
+  for (int g = 0; g < size; ++g) {
+    const double x = size == 1 ? 0.6 * kLength : kLength * g / (size - 1);
+    const double flap = 0.3 * (x / kLength) * std::sin(40.0 * t + 3.0 * x);  // v̇ [m/s]
+    grid.x[g] = x;
+    grid.tangential[g] = (kHubRadius + x) * spin - flap * std::sin(8.0 * kDegree);
+    grid.vertical[g] = climb + flap * std::cos(8.0 * kDegree);
+  }
+  return grid;
+}
+
+// Walks 40 evaluations of a short trajectory (steps of 75 µs, as the RK4 stages of a run,
+// then a jump) and compares the grid's loads and warm starts with the one-station path's.
+void expect_grid_matches_stations(const Case& c, double spin, double climb, double inflow) {
+  SCOPED_TRACE(describe(c));
+  const BladeElementAerodynamics model = make_model(c);
+  const auto size = static_cast<std::size_t>(c.stations);
+  std::vector<InflowStart> grid_starts(size), station_starts(size);
+  std::vector<SectionLoads> grid_loads(size);
+  for (int k = 0; k < 40; ++k) {
+    const double t = k < 30 ? 75e-6 * k : 0.01 * k;
+    const Grid grid = grid_at(c.stations, spin * (1.0 + 0.02 * t), climb, t);
+    model.grid_loads(grid.x, grid.tangential, grid.vertical, inflow, grid_starts, grid_loads);
+    double largest = 0.0;
+    std::vector<SectionLoads> expected(size);
+    for (std::size_t g = 0; g < size; ++g) {
+      const auto i = static_cast<Eigen::Index>(g);
+      expected[g] = model.station_loads(grid.x[i], grid.tangential[i], grid.vertical[i] + inflow,
+                                        station_starts[g]);
+      largest = std::max({largest, std::abs(expected[g].lift), std::abs(expected[g].drag)});
+    }
+    ASSERT_GT(largest, 0.0);
+    // Both solves end within 1e-13 rad of the root: the loads within ~1e-12 of their size.
+    const double tolerance = 1e-10 * largest;
+    for (std::size_t g = 0; g < size; ++g) {
+      SCOPED_TRACE("evaluation " + std::to_string(k) + ", station " + std::to_string(g));
+      EXPECT_NEAR(grid_loads[g].lift, expected[g].lift, tolerance);
+      EXPECT_NEAR(grid_loads[g].drag, expected[g].drag, tolerance);
+      EXPECT_NEAR(grid_loads[g].normal, expected[g].normal, tolerance);
+      if (c.inflow == InflowKind::bem && std::isfinite(station_starts[g].inflow_angle)) {
+        EXPECT_NEAR(grid_starts[g].inflow_angle, station_starts[g].inflow_angle, 1e-12);
+      }
+    }
+  }
+}
+
+TEST(GridLoads, EqualTheOneStationLoadsForEveryGridSizeAndOption) {
+  for (const InflowKind inflow : {InflowKind::none, InflowKind::bem}) {
+    for (const int stations : {1, 7, 8, 9, 21}) {
+      expect_grid_matches_stations({inflow, 1, 0.0, true, stations}, 80.0, 0.2, 0.0);
+    }
+    expect_grid_matches_stations({inflow, 3, -8.0 * kDegree, true, 21}, 80.0, 0.5, 0.0);
+    expect_grid_matches_stations({inflow, 2, 4.0 * kDegree, false, 17}, 60.0, 2.0, 0.0);
+  }
+}
+
+// The uniform inflow's loads when the caller adds v_i itself (UniformInflow::loads_given
+// false), and the uniform thrust pass behind the solve (its answer against momentum theory is
+// tests/blade_element_test.cpp's).
+TEST(GridLoads, AddTheUniformInflowToEveryStation) {
+  expect_grid_matches_stations({InflowKind::uniform, 3, -8.0 * kDegree, true, 21}, 80.0, 0.2, 0.7);
+}
+
+// Stations the vectorized loops leave to the one-station path: a descent through the
+// vortex-ring state (V_c < 0), a fast climb where inboard stations push down, a rotor turning
+// so slowly that the root's U_t is negative (the beam's flap speed exceeds (r + x)Ω), and a
+// jump in the state far beyond what one Newton step from the prediction covers.
+TEST(GridLoads, StationsOutsideTheVectorizedLoopsGiveTheSameLoads) {
+  for (const InflowKind inflow : {InflowKind::none, InflowKind::bem}) {
+    expect_grid_matches_stations({inflow, 1, 0.0, true, 21}, 80.0, -1.5, 0.0);
+    expect_grid_matches_stations({inflow, 3, 10.0 * kDegree, true, 21}, 80.0, 9.0, 0.0);
+    expect_grid_matches_stations({inflow, 1, 0.0, true, 21}, 0.2, 0.1, 0.0);
+  }
+}
+
+// A speed that is not finite is refused by the grid as by the station, with the same message.
+TEST(GridLoads, RefuseWhatTheOneStationPathRefuses) {
+  for (const InflowKind inflow : {InflowKind::none, InflowKind::bem}) {
+    const BladeElementAerodynamics model = make_model({inflow, 1, 0.0, true, 9});
+    Grid grid = grid_at(9, 80.0, 0.2, 0.0);
+    grid.vertical[5] = std::numeric_limits<double>::quiet_NaN();
+    std::vector<InflowStart> starts(9);
+    std::vector<SectionLoads> loads(9);
+    std::string grid_message, station_message;
+    try {
+      model.grid_loads(grid.x, grid.tangential, grid.vertical, 0.0, starts, loads);
+    } catch (const std::exception& error) {
+      grid_message = error.what();
+    }
+    try {
+      InflowStart start;
+      model.station_loads(grid.x[5], grid.tangential[5], grid.vertical[5], start);
+    } catch (const std::exception& error) {
+      station_message = error.what();
+    }
+    EXPECT_FALSE(station_message.empty()) << to_string(inflow);
+    EXPECT_EQ(grid_message, station_message) << to_string(inflow);
+  }
+}
+
+}  // namespace
+}  // namespace rotorbeam
