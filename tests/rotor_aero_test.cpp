@@ -852,6 +852,49 @@ TEST(Bemt, PredictedStartsAgreeWithTheRootAlongAPathWithJumps) {
   }
 }
 
+// A solve continued from a first Newton step taken elsewhere (BemtNewtonState: what the
+// chunked solve of the time loop hands over) ends at the root to the tolerance, as the solve
+// from the warm start does, and leaves its answer in the start: from the start's prediction,
+// one step by the residual's partials, then the overload with the state.
+TEST(Bemt, ContinuedSolveFromAFirstStepEndsAtTheRoot) {
+  const LinearPolar polar(5.73, 0.0, 0.01, 0.0, 1.0);
+  BemtOptions options;
+  options.angle_tolerance = 1e-13;
+  BemtOptions reference_options;
+  reference_options.angle_tolerance = 1e-15;
+  int continued = 0;
+  for (const double climb_speed : {0.0, 2.0, -1.0}) {
+    for (const double r_bar : {0.15, 0.6, 0.97, 1.0 - 1e-10}) {
+      BemtSection s = section_at(r_bar, 8.0 * kDegree, climb_speed);
+      InflowStart start;
+      solve_bemt_inflow_angle(s, polar, options, start);  // cold
+      for (const double change : {1e-6, 1e-4, 1e-2, 0.2}) {
+        s.tangential_speed *= 1.0 + change;
+        s.climb_speed += change;
+        InflowStart plain_start = start;
+        const BemtAngle plain = solve_bemt_inflow_angle(s, polar, options, plain_start);
+        const double x0 =
+            start.inflow_angle +
+            start.angle_by_tangential_speed * (s.tangential_speed - start.tangential_speed) +
+            start.angle_by_climb_speed * (s.climb_speed - start.climb_speed);
+        const BemtResidual g = bemt_residual_partials(s, polar, options, x0);
+        const double step = -g.value / g.by_angle;
+        const BemtNewtonState state{x0 + step, x0, g.by_angle, start.curvature, std::abs(step)};
+        const BemtAngle from_step = solve_bemt_inflow_angle(s, polar, options, start, state);
+        const double root = solve_bemt_inflow_angle(s, polar, reference_options).inflow_angle;
+        EXPECT_NEAR(from_step.inflow_angle, root, options.angle_tolerance + 1e-15)
+            << r_bar << " " << climb_speed << " " << change;
+        EXPECT_NEAR(plain.inflow_angle, root, options.angle_tolerance + 1e-15);
+        // The start keeps the answer (its sensitivities are those at the last evaluation,
+        // a predictor's, which differ between the two paths by O(δ)).
+        EXPECT_EQ(start.inflow_angle, from_step.inflow_angle);
+        continued += from_step.fast && from_step.evaluations >= 2;
+      }
+    }
+  }
+  EXPECT_GT(continued, 10);  // most continuations end in the fast path's second step
+}
+
 // The section values a solve hands on for the loads (sin φ, cos φ and the polar at θ − φ,
 // carried across the last Newton step) are those at φ itself, to round-off.
 TEST(Bemt, CarriedSectionValuesAreThoseAtTheAngle) {

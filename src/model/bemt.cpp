@@ -291,31 +291,21 @@ BemtResidual bemt_residual_partials(const BemtSection& section, const Polar& pol
   return AnnulusResidual(section, polar, options).at(inflow_angle);
 }
 
-BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
-                                  const BemtOptions& options, InflowStart& start) {
-  validate(section, options);
-  if (!std::isfinite(start.inflow_angle)) {
-    return solve_bracketed(section, polar, options, std::numeric_limits<double>::quiet_NaN(),
-                           &start);
-  }
-  // The first-order prediction from the last solve (bemt.hpp).
-  const double predicted =
-      start.inflow_angle +
-      start.angle_by_tangential_speed * (section.tangential_speed - start.tangential_speed) +
-      start.angle_by_climb_speed * (section.climb_speed - start.climb_speed);
-  if (!(polar.smooth() && std::abs(predicted) < kHalfPi)) {
-    return solve_bracketed(section, polar, options, predicted, &start);
-  }
+namespace {
+
+// The fast path's Newton steps (bemt.hpp) from `state` (the iterate x, the previous slope and
+// the curvature so far), each accepted by the error bound; the curvature is the largest
+// estimate seen (the stored one, then each pair of slopes along the way). A second step, whose
+// start is within K δ₁² of the root, is nearly always accepted (the station at the tip, with
+// K ≈ 10⁴/rad). A step that does not halve goes to the bracketed solve.
+BemtAngle fast_newton(const BemtSection& section, const Polar& polar, const BemtOptions& options,
+                      InflowStart& start, const BemtNewtonState& state, int first_evaluation) {
   const AnnulusResidual residual(section, polar, options);
   const double tolerance = options.angle_tolerance;
   BemtAngle angle;
-  // Newton steps from the prediction, each accepted by the error bound; the curvature is the
-  // largest estimate seen (the stored one, then each pair of slopes along the way). A second
-  // step, whose start is within K δ₁² of the root, is nearly always accepted (the station at
-  // the tip, with K ≈ 10⁴/rad). A step that does not halve goes to the bracketed solve.
-  double x = predicted, last_angle = start.slope_angle, last_slope = start.slope;
-  double curvature = start.curvature, previous_step = kInfinity;
-  for (int evaluations = 1; evaluations <= kFastSteps; ++evaluations) {
+  double x = state.angle, last_angle = state.last_angle, last_slope = state.last_slope;
+  double curvature = state.curvature, previous_step = state.last_step;
+  for (int evaluations = first_evaluation; evaluations <= kFastSteps; ++evaluations) {
     residual.evaluate(x, angle.partials, angle.sin_inflow_angle, angle.cos_inflow_angle,
                       angle.coefficients);
     const double slope = angle.partials.by_angle;
@@ -345,6 +335,37 @@ BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar
   }
   // Not accepted: the bracketed solve from the last Newton iterate.
   return solve_bracketed(section, polar, options, x, &start);
+}
+
+}  // namespace
+
+BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
+                                  const BemtOptions& options, InflowStart& start) {
+  validate(section, options);
+  if (!std::isfinite(start.inflow_angle)) {
+    return solve_bracketed(section, polar, options, std::numeric_limits<double>::quiet_NaN(),
+                           &start);
+  }
+  // The first-order prediction from the last solve (bemt.hpp).
+  const double predicted =
+      start.inflow_angle +
+      start.angle_by_tangential_speed * (section.tangential_speed - start.tangential_speed) +
+      start.angle_by_climb_speed * (section.climb_speed - start.climb_speed);
+  if (!(polar.smooth() && std::abs(predicted) < kHalfPi)) {
+    return solve_bracketed(section, polar, options, predicted, &start);
+  }
+  return fast_newton(section, polar, options, start,
+                     {predicted, start.slope_angle, start.slope, start.curvature, kInfinity}, 1);
+}
+
+BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
+                                  const BemtOptions& options, InflowStart& start,
+                                  const BemtNewtonState& state) {
+  validate(section, options);
+  if (!(polar.smooth() && std::abs(state.angle) < kHalfPi && std::isfinite(state.last_step))) {
+    return solve_bemt_inflow_angle(section, polar, options, start);
+  }
+  return fast_newton(section, polar, options, start, state, 2);
 }
 
 namespace {

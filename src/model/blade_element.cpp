@@ -156,11 +156,13 @@ BemtOptions BladeElementAerodynamics::bemt_options(const BemtSection& section) c
 
 // The inflow angle of station x by BEMT (D68), from the warm start, which is updated.
 BemtAngle BladeElementAerodynamics::bemt_angle(double x, double tangential, double vertical,
-                                               InflowStart& warm_start) const {
+                                               InflowStart& warm_start,
+                                               const BemtNewtonState* continued) const {
   const BemtSection section = bemt_section(x, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
   bemt.angle_tolerance = kBemtTolerance;
-  return solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
+  return continued ? solve_bemt_inflow_angle(section, *polar_, bemt, warm_start, *continued)
+                   : solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
 }
 
 // (D65)–(D66) at the inflow angle φ: W = U_t/cos φ, so f_z = ½ρc (U_t/cos φ)² (C_L cos φ −
@@ -209,11 +211,17 @@ SectionLoads BladeElementAerodynamics::loads(double x, double tangential, double
 
 SectionLoads BladeElementAerodynamics::station_loads(double x, double tangential, double vertical,
                                                      InflowStart& warm_start) const {
+  return station_loads_from(x, tangential, vertical, warm_start, nullptr);
+}
+
+SectionLoads BladeElementAerodynamics::station_loads_from(double x, double tangential,
+                                                          double vertical, InflowStart& warm_start,
+                                                          const BemtNewtonState* continued) const {
   try {
     if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
       return element(x, tangential, vertical, nullptr, nullptr);
     }
-    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start);
+    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start, continued);
     const double phi = angle.inflow_angle;
     if (options_.zero_inflow_angle) {
       return element(x, tangential, tangential * std::tan(phi), nullptr, nullptr);

@@ -58,8 +58,9 @@ struct ElementChunk {
   double lift_by_wind[kChunk], drag_by_wind[kChunk], normal_by_wind[kChunk];
   std::int64_t fine[kChunk];  // as wide as a double (station_batch.hpp)
 };
-// The chunk's stations x [m], speeds U_t and w [m/s], kChunk of each (padded).
+// The chunk's stations x [m], speeds U_t and w [m/s], `lanes` of each (padded).
 struct ChunkSpeeds {
+  int lanes = 0;  ///< padded(stations)
   double x[kChunk], tangential[kChunk], wind[kChunk];
 };
 // Stations [begin, begin + n) of the grid into `c`, w = U_p + v_i, padded with the last.
@@ -67,7 +68,8 @@ void gather(const Eigen::Ref<const Eigen::VectorXd>& stations,
             const Eigen::Ref<const Eigen::VectorXd>& tangential,
             const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow, Eigen::Index begin,
             int n, ChunkSpeeds& c) {
-  for (int i = 0; i < kChunk; ++i) {
+  c.lanes = station_batch::padded(n);
+  for (int i = 0; i < c.lanes; ++i) {
     const Eigen::Index g = begin + std::min(i, n - 1);
     c.x[i] = stations[g];
     c.tangential[i] = tangential[g];
@@ -80,14 +82,15 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
   const double* x = c.x;
   const double* tangential = c.tangential;
   const double* wind = c.wind;
+  const int lanes = c.lanes;
   double phi[kChunk];
 #pragma omp simd
-  for (int i = 0; i < kChunk; ++i) phi[i] = wind[i] / tangential[i];
+  for (int i = 0; i < lanes; ++i) phi[i] = wind[i] / tangential[i];
 #pragma omp simd
-  for (int i = 0; i < kChunk; ++i) phi[i] = std::atan(phi[i]);
+  for (int i = 0; i < lanes; ++i) phi[i] = std::atan(phi[i]);
   const LinearSection& p = e.polar;
 #pragma omp simd
-  for (int i = 0; i < kChunk; ++i) {
+  for (int i = 0; i < lanes; ++i) {
     const double u = tangential[i], w = wind[i];
     const double speed2 = u * u + w * w;
     const double speed = std::sqrt(speed2);                             // W [m/s]
@@ -155,10 +158,9 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
       }
       continue;
     }
-    // BEMT (D68): the annuli of bemt_section(), solved together; their loads (D65)–(D66) at
-    // φ as element_at_angle(): W = U_t/cos φ.
+    // BEMT (D68): the annuli of bemt_section(), solved together, with their loads at φ.
     double radius[kChunk], pitch[kChunk];
-    for (int i = 0; i < kChunk; ++i) {
+    for (int i = 0; i < c.lanes; ++i) {
       radius[i] = std::min(hub_radius_ + c.x[i], tip_radius);
       pitch[i] = section_pitch(c.x[i]);
     }
@@ -179,15 +181,15 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
     station_batch::solve_bemt_chunk(chunk, warm_starts.data() + begin, answer);
     for (int i = 0; i < n; ++i) {
       if (!answer.accepted[i]) {
-        one_station(i);
+        const auto g = static_cast<std::size_t>(begin + i);
+        const BemtNewtonState state = answer.state(i);
+        loads[g] = station_loads_from(c.x[i], c.tangential[i], c.wind[i], warm_starts[g],
+                                      answer.continues[i] ? &state : nullptr);
         continue;
       }
-      const double cos_phi = answer.cos_phi[i], sin_phi = answer.sin_phi[i];
-      const double lift = answer.lift_coefficient[i], drag = answer.drag_coefficient[i];
-      const double q = e.dynamic * c.tangential[i] * c.tangential[i] / (cos_phi * cos_phi);
       SectionLoads& l = loads[static_cast<std::size_t>(begin + i)];
-      l.lift = q * (lift * cos_phi - drag * sin_phi);
-      l.drag = q * (lift * sin_phi + drag * cos_phi);
+      l.lift = answer.thrust_per_length[i];
+      l.drag = answer.in_plane_force_per_length[i];
       l.normal = l.lift * e.cos_pitch + l.drag * e.sin_pitch;
     }
   }
@@ -231,12 +233,32 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
       gather(stations, tangential, vertical, inflow, begin, n, c);
       ElementChunk out;
       element_chunk<true>(e, c, out);
+      bool all_fine = true;
+      for (int i = 0; i < n; ++i) all_fine &= out.fine[i] != 0;
+      if (!all_fine) {
+        for (int i = 0; i < n; ++i) {
+          if (out.fine[i]) {
+            add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
+                {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]});
+          } else {
+            one_station(begin + i);
+          }
+        }
+        continue;
+      }
+      // The sums in registers (add() would carry them through memory).
+      double chunk_total = 0.0, chunk_by_inflow = 0.0;
       for (int i = 0; i < n; ++i) {
-        if (out.fine[i]) {
-          add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
-              {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]});
-        } else {
-          one_station(begin + i);
+        chunk_total += weights[begin + i] * out.lift[i];
+        chunk_by_inflow += weights[begin + i] * out.lift_by_wind[i];
+      }
+      total += chunk_total;
+      by_inflow += chunk_by_inflow;
+      if (keep) {
+        for (int i = 0; i < n; ++i) {
+          const auto g = static_cast<std::size_t>(begin + i);
+          buffers.loads[g] = {out.lift[i], out.drag[i], out.normal[i]};
+          buffers.by_inflow[g] = {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]};
         }
       }
     }

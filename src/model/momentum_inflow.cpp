@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "model/vortex_ring_fit.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/root_finding.hpp"
 
@@ -14,19 +15,10 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// Leishman's vortex-ring fit (header comment): v_i/v_h = κ + k1 x + k2 x² + k3 x³ + k4 x⁴.
-constexpr double kKappa = 1.15;
-constexpr double kK1 = -1.125;
-constexpr double kK2 = -1.372;
-constexpr double kK3 = -1.718;
-constexpr double kK4 = -0.655;
-
-constexpr double fit(double x) { return kKappa + x * (kK1 + x * (kK2 + x * (kK3 + x * kK4))); }
-constexpr double fit_slope(double x) {
-  return kK1 + x * (2.0 * kK2 + x * (3.0 * kK3 + x * 4.0 * kK4));
-}
-// The linear blend that makes fit(x)/κ + c x equal the windmill branch's value 1 at x = −2.
-constexpr double kBlendSlope = (fit(-2.0) / kKappa - 1.0) / 2.0;
+using vortex_ring_fit::fit;
+using vortex_ring_fit::fit_slope;
+using vortex_ring_fit::kBlendSlope;
+using vortex_ring_fit::kKappa;
 
 std::string format_number(double value) {
   char buffer[32];

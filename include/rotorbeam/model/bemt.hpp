@@ -140,6 +140,24 @@ BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar
 BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
                                   const BemtOptions& options, InflowStart& start);
 
+/// Where the fast path's Newton iteration stands after its first step, taken elsewhere (the
+/// time loop's solve of many stations at once, src/model/bemt_batch.cpp, hands over the
+/// stations whose first step it does not accept).
+struct BemtNewtonState {
+  double angle = 0.0;       ///< the next iterate x₁ = x₀ + δ₀ [rad]
+  double last_angle = 0.0;  ///< x₀, where the residual was evaluated [rad]
+  double last_slope = 0.0;  ///< ∂G/∂φ at x₀ [m/s per rad]
+  double curvature = std::numeric_limits<double>::quiet_NaN();  ///< the estimate so far [1/rad]
+  double last_step = 0.0;                                       ///< |δ₀| [rad]
+};
+
+/// The time loop's solve continued from `state` with the second Newton step: the same answer
+/// as the overload above from `start` (which `state` came from), to the tolerance, without
+/// evaluating the residual at x₀ again. `start` is updated as there.
+BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar,
+                                  const BemtOptions& options, InflowStart& start,
+                                  const BemtNewtonState& state);
+
 /// Solves the annulus for φ and returns the inflow, the coefficients and the section loads
 /// per unit length of one blade (docs/model.md (D66)). InputError for invalid input, among them a
 /// station at the tip with tip loss on (F = 0 there: f_z → 0 in the limit, like √(R − r_s),

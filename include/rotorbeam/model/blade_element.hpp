@@ -125,10 +125,15 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   /// inflow's Newton slope), for U_t > 0 without atan2 and hypot.
   SectionLoads element_by_wind(double x, double tangential_speed, double wind_speed,
                                SectionLoads& by_wind) const;
-  /// The BEMT solve of the station from `warm_start` (updated): φ [rad], the residual's
-  /// partials at the last Newton iterate and the section values there (bemt.hpp).
+  /// The BEMT solve of the station from `warm_start` (updated) or from `continued`: φ [rad],
+  /// the residual's partials at the last Newton iterate and the section values there
+  /// (bemt.hpp).
   BemtAngle bemt_angle(double x, double tangential_speed, double vertical_speed,
-                       InflowStart& warm_start) const;
+                       InflowStart& warm_start, const BemtNewtonState* continued = nullptr) const;
+  /// station_loads(), with BEMT continued from a first Newton step taken by the chunked solve
+  /// (`continued`; null: from the warm start's prediction).
+  SectionLoads station_loads_from(double x, double tangential_speed, double vertical_speed,
+                                  InflowStart& warm_start, const BemtNewtonState* continued) const;
   /// The loads at a given inflow angle φ [rad] (D65)–(D66), W = U_t/cos φ.
   SectionLoads element_at_angle(double x, double tangential_speed, double inflow_angle) const;
   /// The same from sin φ, cos φ [-] and the polar at θ − φ (a BEMT solve's last evaluation).

@@ -153,8 +153,8 @@ struct NewtonRootResult {
 /// `no_bracket`, called with that end), or max_evaluations is reached.
 template <class Function, class NoBracket>
 NewtonRootResult find_root_newton(Function&& f, double guess, double low, double high,
-                                  double low_sign, double high_sign, double tolerance,
-                                  int max_evaluations, NoBracket&& no_bracket) {
+                                  [[maybe_unused]] double low_sign, double high_sign,
+                                  double tolerance, int max_evaluations, NoBracket&& no_bracket) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   NewtonRootResult result;
   // Orientation: s f increases from low to high.
