@@ -121,6 +121,56 @@ TEST(GridLoads, AddTheUniformInflowToEveryStation) {
   expect_grid_matches_stations({InflowKind::uniform, 3, -8.0 * kDegree, true, 21}, 80.0, 0.2, 0.7);
 }
 
+// The uniform inflow solved from its prediction (StationLoadBuffers with a memory: the last
+// solve's v_i, partials, station speeds and ∂ℓ/∂U_t) along a trajectory of small steps with
+// jumps: v_i, thrust and every station's loads equal those of a solve without memory (from
+// v_i = 0, so by find_root_newton to 1e-12 m/s) to the tolerance, and the small steps take
+// one pass over the stations.
+TEST(GridLoads, PredictedUniformInflowEqualsTheSolveWithoutMemory) {
+  for (const int blades : {1, 3}) {
+    const BladeElementAerodynamics model =
+        make_model({InflowKind::uniform, blades, -8.0 * kDegree, true, 21});
+    const std::size_t size = 21;
+    Eigen::VectorXd weights = Eigen::VectorXd::Constant(21, kLength / 20.0);
+    weights[0] = weights[20] = 0.5 * kLength / 20.0;
+    std::vector<SectionLoads> loads(size), by_inflow(size), plain_loads(size), plain_by(size);
+    std::vector<double> last_tangential(size), last_vertical(size), lift_by_tangential(size);
+    UniformInflowMemory memory;
+    const StationLoadBuffers kept{loads,         by_inflow,          last_tangential,
+                                  last_vertical, lift_by_tangential, &memory};
+    int one_pass = 0, small_steps = 0;
+    for (int k = 0; k < 60; ++k) {
+      const bool jump = k % 20 == 19;
+      const double t = jump ? 0.05 * k : 75e-6 * k;
+      const double climb = jump ? 3.0 : 0.2 + 0.5 * t;
+      const Grid grid = grid_at(21, 80.0 * (1.0 + 0.05 * t), climb, t);
+      const UniformInflow predicted =
+          model.uniform_inflow(grid.x, weights, grid.tangential, grid.vertical, climb,
+                               memory.last.induced_velocity, kept);
+      const UniformInflow plain = model.uniform_inflow(
+          grid.x, weights, grid.tangential, grid.vertical, climb, 0.0, {plain_loads, plain_by});
+      SCOPED_TRACE("N_b = " + std::to_string(blades) + ", evaluation " + std::to_string(k));
+      EXPECT_NEAR(predicted.induced_velocity, plain.induced_velocity, 2e-12);
+      EXPECT_NEAR(predicted.thrust, plain.thrust, 1e-11 * std::abs(plain.thrust));
+      ASSERT_TRUE(predicted.loads_given);
+      double largest = 0.0;
+      for (const SectionLoads& l : plain_loads) {
+        largest = std::max({largest, std::abs(l.lift), std::abs(l.drag)});
+      }
+      for (std::size_t g = 0; g < size; ++g) {  // v_i within 1e-12 m/s: loads within ~1e-12
+        EXPECT_NEAR(loads[g].lift, plain_loads[g].lift, 1e-10 * largest);
+        EXPECT_NEAR(loads[g].drag, plain_loads[g].drag, 1e-10 * largest);
+        EXPECT_NEAR(loads[g].normal, plain_loads[g].normal, 1e-10 * largest);
+      }
+      if (k > 0 && !jump && (k - 1) % 20 != 19) {
+        ++small_steps;
+        one_pass += predicted.passes == 1;
+      }
+    }
+    EXPECT_GE(one_pass, small_steps - 2) << "of " << small_steps;
+  }
+}
+
 // Stations the vectorized loops leave to the one-station path: a descent through the
 // vortex-ring state (V_c < 0), a fast climb where inboard stations push down, a rotor turning
 // so slowly that the root's U_t is negative (the beam's flap speed exceeds (r + x)Ω), and a

@@ -1,11 +1,13 @@
 #include "rotorbeam/model/blade_element.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
 
 #include "common/format.hpp"
+#include "model/bemt_acceptance.hpp"
 #include "model/blade_element_detail.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/bemt.hpp"
@@ -330,40 +332,35 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     StationLoadBuffers buffers) const {
   const double area = disc_area();
   const Eigen::Index size = stations.size();
-  const bool keep = buffers.loads.size() >= static_cast<std::size_t>(size) &&
-                    buffers.by_inflow.size() >= static_cast<std::size_t>(size);
-  // One pass over the stations: T(v) and T'(v) (and the loads when kept).
-  const auto thrust_and_slope = [&](double v, double& slope) {
-    return thrust_pass(stations, weights, tangential, vertical, v, buffers, slope);
-  };
-  double thrust = 0.0, thrust_by_inflow = 0.0;
+  const auto grid_size = static_cast<std::size_t>(size);
+  const bool keep = buffers.loads.size() >= grid_size && buffers.by_inflow.size() >= grid_size;
+  UniformInflowMemory* const memory = keep && buffers.last_tangential.size() >= grid_size &&
+                                              buffers.last_vertical.size() >= grid_size &&
+                                              buffers.lift_by_tangential.size() >= grid_size
+                                          ? buffers.memory
+                                          : nullptr;
+  int passes = 0;
+  double thrust = 0.0, thrust_by_inflow = 0.0, pass_inflow = 0.0, pass_slope = 0.0;
   MomentumInflow m;
+  // One pass over the stations: T(v) and T'(v) (and the loads when kept), then g(v), g'(v).
   const auto residual = [&](double v, double& slope) {
-    thrust = thrust_and_slope(v, thrust_by_inflow);
+    thrust = thrust_pass(stations, weights, tangential, vertical, v, buffers, thrust_by_inflow);
+    ++passes;
     if (!std::isfinite(thrust)) {
       throw RunError("uniform inflow: the blade-element thrust is " + format_number(thrust) +
                      " N at v_i = " + format_number(v) + " m/s");
     }
     m = momentum_inflow(thrust, climb_rate, air_density_, area);
     slope = 1.0 - m.by_thrust * thrust_by_inflow;
+    pass_inflow = v;
+    pass_slope = slope;
     return v - m.induced_velocity;
   };
-  const auto no_bracket = [&](double end) {
-    return RunError(
-        "uniform inflow: no induced velocity balances momentum and blade-element thrust "
-        "(searched to " +
-        format_number(end) + " m/s)");
-  };
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  const NewtonRootResult root =
-      find_root_newton(residual, std::isfinite(warm_start) ? warm_start : 0.0, -kInfinity,
-                       kInfinity, -1.0, 1.0, 1e-12, 500, no_bracket);
+  // The answer from the last pass at root − step: its thrust and loads to first order in the
+  // step (|step| ≤ 1e-7 m/s or so: the error is round-off).
   UniformInflow result;
-  result.induced_velocity = root.root;
-  if (std::isfinite(root.last_point)) {
-    // The last evaluation was at root − step: its thrust, slope and loads to first order in
-    // the step (|step| ≤ 1e-7 m/s or so: the error is round-off).
-    const double step = root.step;
+  const auto finish = [&](double root, double step) {
+    result.induced_velocity = root;
     result.thrust = thrust + step * thrust_by_inflow;
     if (keep) {
       for (Eigen::Index g = 0; g < size; ++g) {
@@ -374,16 +371,73 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
         l.normal += step * d.normal;
       }
     }
-  } else {
-    double slope = 0.0;
-    residual(root.root, slope);
-    result.thrust = thrust;
+  };
+  constexpr double kTolerance = 1e-12;  // [m/s]
+  bool solved = false;
+  double start = std::isfinite(warm_start) ? warm_start : 0.0;
+  if (memory && memory->valid) {
+    // (D70) to first order from the last solve: Δv = (v_T ΔT + v_V Δḣ)/(1 − v_T T_v) with
+    // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p), then one pass and a Newton step δ,
+    // accepted when its error bound K δ² is below the tolerance (bemt_acceptance.hpp's rule,
+    // K from this slope and the last solve's, at least 1 s/m).
+    double change = 0.0;
+    for (Eigen::Index g = 0; g < size; ++g) {
+      const auto k = static_cast<std::size_t>(g);
+      change += weights[g] *
+                (buffers.lift_by_tangential[k] * (tangential[g] - buffers.last_tangential[k]) +
+                 buffers.by_inflow[k].lift * (vertical[g] - buffers.last_vertical[k]));
+    }
+    const UniformInflow& last = memory->last;
+    const double predicted =
+        last.induced_velocity + (last.by_thrust * options_.num_blades * change +
+                                 last.by_climb_speed * (climb_rate - memory->climb_rate)) /
+                                    (1.0 - last.by_thrust * last.thrust_by_inflow);
+    if (std::isfinite(predicted)) {
+      start = predicted;
+      double slope = 0.0;
+      const double step = -residual(predicted, slope) / slope;
+      const double estimate = bemt_acceptance::curvature_between(
+          memory->pass_inflow, memory->pass_slope, predicted, slope);
+      const double bound = std::max(std::isfinite(estimate) ? estimate : 0.0, 1.0);
+      if (std::isfinite(step) &&
+          (std::abs(step) <= kTolerance ||
+           bemt_acceptance::kCurvatureSafety * bound * step * step <= kTolerance)) {
+        finish(predicted + step, step);
+        solved = true;
+      }
+    }
+  }
+  if (!solved) {
+    const auto no_bracket = [&](double end) {
+      return RunError(
+          "uniform inflow: no induced velocity balances momentum and blade-element thrust "
+          "(searched to " +
+          format_number(end) + " m/s)");
+    };
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    const NewtonRootResult root = find_root_newton(residual, start, -kInfinity, kInfinity, -1.0,
+                                                   1.0, kTolerance, 500, no_bracket);
+    if (std::isfinite(root.last_point)) {
+      finish(root.root, root.step);
+    } else {
+      double slope = 0.0;
+      residual(root.root, slope);
+      finish(root.root, 0.0);
+    }
   }
   result.loads_given = keep;
+  result.passes = passes;
   m = momentum_inflow(result.thrust, climb_rate, air_density_, area);
   result.by_thrust = m.by_thrust;
   result.by_climb_speed = m.by_climb_speed;
   result.thrust_by_inflow = thrust_by_inflow;
+  if (memory) {
+    for (Eigen::Index g = 0; g < size; ++g) {
+      buffers.last_tangential[static_cast<std::size_t>(g)] = tangential[g];
+      buffers.last_vertical[static_cast<std::size_t>(g)] = vertical[g];
+    }
+    *memory = {true, result, climb_rate, pass_inflow, pass_slope};
+  }
   return result;
 }
 

@@ -56,7 +56,8 @@ ElementConstants make_element_constants(double air_density, double chord, double
 struct ElementChunk {
   double lift[kChunk], drag[kChunk], normal[kChunk];
   double lift_by_wind[kChunk], drag_by_wind[kChunk], normal_by_wind[kChunk];
-  std::int64_t fine[kChunk];  // as wide as a double (station_batch.hpp)
+  double lift_by_tangential[kChunk];  // ∂ℓ/∂U_t [N·s/m²] (the uniform inflow's predictor)
+  std::int64_t fine[kChunk];          // as wide as a double (station_batch.hpp)
 };
 // The chunk's stations x [m], speeds U_t and w [m/s], `lanes` of each (padded).
 struct ChunkSpeeds {
@@ -113,6 +114,10 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
       out.drag_by_wind[i] =
           e.dynamic * (w_p * t + speed * ((p.lift_slope * w + drag_slope * u) * alpha_p + lift));
       out.normal_by_wind[i] = out.lift_by_wind[i] * e.cos_pitch + out.drag_by_wind[i] * e.sin_pitch;
+      // ∂W/∂U_t = U_t/W, ∂α_e/∂U_t = w/W².
+      out.lift_by_tangential[i] =
+          e.dynamic *
+          (u / speed * z + speed * (lift + (p.lift_slope * u - drag_slope * w) * (w / speed2)));
     }
   }
 }
@@ -204,6 +209,10 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
   const Eigen::Index size = stations.size();
   const bool keep = buffers.loads.size() >= static_cast<std::size_t>(size) &&
                     buffers.by_inflow.size() >= static_cast<std::size_t>(size);
+  const bool tangential_kept = buffers.lift_by_tangential.size() >= static_cast<std::size_t>(size);
+  if (tangential_kept && !grid_vectorized()) {
+    std::fill_n(buffers.lift_by_tangential.begin(), size, 0.0);  // no prediction from U_t
+  }
   double total = 0.0, by_inflow = 0.0;
   const auto add = [&](Eigen::Index g, const SectionLoads& l, const SectionLoads& by_wind) {
     total += weights[g] * l.lift;
@@ -243,6 +252,10 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
           } else {
             one_station(begin + i);
           }
+          if (tangential_kept) {  // the predictor's slope; 0 where the station left the loop
+            buffers.lift_by_tangential[static_cast<std::size_t>(begin + i)] =
+                out.fine[i] ? out.lift_by_tangential[i] : 0.0;
+          }
         }
         continue;
       }
@@ -259,6 +272,12 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
           const auto g = static_cast<std::size_t>(begin + i);
           buffers.loads[g] = {out.lift[i], out.drag[i], out.normal[i]};
           buffers.by_inflow[g] = {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]};
+        }
+      }
+      if (tangential_kept) {
+        for (int i = 0; i < n; ++i) {
+          buffers.lift_by_tangential[static_cast<std::size_t>(begin + i)] =
+              out.lift_by_tangential[i];
         }
       }
     }

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -48,6 +47,8 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
     grid_inflow_start.resize(static_cast<std::size_t>(grid_size));
     grid_loads.resize(static_cast<std::size_t>(grid_size));
     grid_loads_by_inflow.resize(static_cast<std::size_t>(grid_size));
+    for (auto* v : {&last_tangential, &last_vertical, &lift_by_tangential})
+      v->resize(grid_loads.size());
     for (auto* v : {&coordinates, &stiffness, &rhs, &unit, &jacobian_coordinates,
                     &jacobian_velocities, &jacobian_mass_times_c, &jacobian_mass_times_cdot,
                     &centrifugal, &tension, &tension_rate}) {
@@ -70,14 +71,14 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
   Eigen::VectorXd grid_tangential, grid_vertical;
   /// The last uniform inflow (docs/model.md (D70)), for the Jacobian's inflow term
   UniformInflow inflow;
-  /// Warm starts of the inflow solves (D70), (D72): the last evaluation's uniform v_i [m/s] (NaN:
-  /// none yet, a cold start) and per grid station the BEMT's last φ with its speeds and
-  /// sensitivities (inflow_start.hpp). The answers do not depend on them beyond the solvers'
-  /// tolerances (tests/blade_element_test.cpp).
-  double inflow_start = std::numeric_limits<double>::quiet_NaN();
+  /// What the inflow solves keep between evaluations (D70), (D72): per grid station the BEMT's
+  /// last φ with its speeds and sensitivities (inflow_start.hpp); the uniform solve's loads at
+  /// v_i with their ∂/∂v_i, and its memory (StationLoadBuffers). The answers do not depend on
+  /// them beyond the solvers' tolerances (tests/blade_element_test.cpp, grid_loads_test.cpp).
   std::vector<InflowStart> grid_inflow_start;
-  /// The uniform inflow solve's per-station loads at v_i and their ∂/∂v_i (no second pass)
   std::vector<SectionLoads> grid_loads, grid_loads_by_inflow;
+  std::vector<double> last_tangential, last_vertical, lift_by_tangential;
+  UniformInflowMemory inflow_memory;
   /// ∂b/∂v_i at the state, for the Jacobian's inflow term (D71) [N·s/m]
   Eigen::VectorXd inflow_forces;
   // Per beam coordinate (n).
@@ -161,13 +162,14 @@ std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace&
   double inflow = 0.0;
   bool loads_given = false;
   if (aerodynamics_->has_uniform_inflow()) {
-    // Warm-started from the last evaluation's v_i (the answer does not depend on it beyond
-    // 1e-12 m/s); the solve leaves the loads at v_i in workspace.grid_loads.
+    // Predicted from the last evaluation (the answer does not depend on it beyond 1e-12
+    // m/s); the solve leaves the loads at v_i in workspace.grid_loads.
     workspace.inflow = aerodynamics_->uniform_inflow(
         grid_points_, grid_weights_, workspace.grid_tangential, workspace.grid_vertical, climb_rate,
-        workspace.inflow_start, {workspace.grid_loads, workspace.grid_loads_by_inflow});
+        workspace.inflow_memory.last.induced_velocity,
+        {workspace.grid_loads, workspace.grid_loads_by_inflow, workspace.last_tangential,
+         workspace.last_vertical, workspace.lift_by_tangential, &workspace.inflow_memory});
     inflow = workspace.inflow.induced_velocity;
-    workspace.inflow_start = inflow;
     loads_given = workspace.inflow.loads_given;
   }
   if (!loads_given) {

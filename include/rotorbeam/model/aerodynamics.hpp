@@ -61,6 +61,19 @@ struct UniformInflow {
   /// Whether the per-station loads at v_i were written to the caller's buffer (the caller then
   /// need not evaluate them again).
   bool loads_given = false;
+  int passes = 0;  ///< passes over the stations (blade-element thrust sums) this solve took
+};
+
+/// What a uniform inflow solve keeps for the next one in the caller's workspace
+/// (StationLoadBuffers::memory), so that it starts from a first-order prediction of v_i: its
+/// answer and the climb rate it was solved at, the residual's slope at its last pass, and
+/// per station (the buffers' spans) the speeds and ∂ℓ/∂U_t. Default: nothing kept yet.
+struct UniformInflowMemory {
+  bool valid = false;
+  UniformInflow last;        ///< the last answer with its partials
+  double climb_rate = 0.0;   ///< ḣ it was solved at [m/s]
+  double pass_inflow = 0.0;  ///< v_i of its last pass [m/s]
+  double pass_slope = 0.0;   ///< ∂g/∂v_i there [-] (g = v − v_i^momentum(T(v)), (D70))
 };
 
 /// The caller's room for the per-station loads at the solved uniform inflow and their
@@ -68,6 +81,10 @@ struct UniformInflow {
 struct StationLoadBuffers {
   std::span<SectionLoads> loads;      ///< ℓ, d, f_n at U_p + v_i [N/m]
   std::span<SectionLoads> by_inflow;  ///< their ∂/∂v_i [N·s/m²]
+  /// Optional, kept between solves for the prediction (UniformInflowMemory): the last solve's
+  /// U_t, U_p [m/s] and ∂ℓ/∂U_t [N·s/m²] per station, and its answer.
+  std::span<double> last_tangential, last_vertical, lift_by_tangential;
+  UniformInflowMemory* memory = nullptr;
 };
 
 class AerodynamicModel {
