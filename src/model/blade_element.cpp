@@ -380,15 +380,13 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p), then one pass and a Newton step δ,
     // accepted when its error bound K δ² is below the tolerance (bemt_acceptance.hpp's rule,
     // K from this slope and the last solve's, at least 1 s/m).
-    double partial[4] = {0.0, 0.0, 0.0, 0.0};  // four sums: no chain of dependent additions
+    double change = 0.0;
     for (Eigen::Index g = 0; g < size; ++g) {
       const auto k = static_cast<std::size_t>(g);
-      partial[k % 4] +=
-          weights[g] *
-          (buffers.lift_by_tangential[k] * (tangential[g] - buffers.last_tangential[k]) +
-           buffers.by_inflow[k].lift * (vertical[g] - buffers.last_vertical[k]));
+      change += weights[g] *
+                (buffers.lift_by_tangential[k] * (tangential[g] - buffers.last_tangential[k]) +
+                 buffers.by_inflow[k].lift * (vertical[g] - buffers.last_vertical[k]));
     }
-    const double change = (partial[0] + partial[1]) + (partial[2] + partial[3]);
     const UniformInflow& last = memory->last;
     const double predicted =
         last.induced_velocity + (last.by_thrust * options_.num_blades * change +

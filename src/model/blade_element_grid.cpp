@@ -259,15 +259,11 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
         }
         continue;
       }
-      // The sums as vector reductions (the padding weighs 0; add() would carry them through
-      // memory, one dependent addition per station).
-      double weight[kChunk];
-      for (int i = 0; i < c.lanes; ++i) weight[i] = i < n ? weights[begin + i] : 0.0;
+      // The sums in registers (add() would carry them through memory).
       double chunk_total = 0.0, chunk_by_inflow = 0.0;
-#pragma omp simd reduction(+ : chunk_total, chunk_by_inflow)
-      for (int i = 0; i < c.lanes; ++i) {
-        chunk_total += weight[i] * out.lift[i];
-        chunk_by_inflow += weight[i] * out.lift_by_wind[i];
+      for (int i = 0; i < n; ++i) {
+        chunk_total += weights[begin + i] * out.lift[i];
+        chunk_by_inflow += weights[begin + i] * out.lift_by_wind[i];
       }
       total += chunk_total;
       by_inflow += chunk_by_inflow;
