@@ -2,8 +2,9 @@
 // residual (bemt.cpp's AnnulusResidual, docs/model.md (D68)), Newton step and acceptance as
 // the one-station solve, written as loops over the chunk's arrays that GCC vectorizes. The
 // elementary functions are libmvec's (vector_math.hpp), in loops of their own; branches are
-// selects. Any station whose step is not accepted, or whose state the loops do not cover
-// (the momentum theory's vortex-ring and windmill branches), is left to bemt.cpp.
+// selects. Any station whose step is not accepted, or whose state the loops do not cover (a
+// square root out of range in momentum theory, no thrust in descent), is left to bemt.cpp:
+// from its second Newton step where the first one is usable (BemtNewtonState).
 
 #include <algorithm>
 #include <cmath>
