@@ -196,15 +196,14 @@ void solve_bemt_chunk(const BemtChunk& chunk, InflowStart* starts, BemtChunkAnsw
       const bool small = (std::abs(step) <= tolerance) |
                          (finite(curvature) &
                           (bemt_acceptance::kCurvatureSafety * bound * step * step <= tolerance));
-      const bool accepted = up.fine & small & finite(step) & finite(by_angle) & (by_angle != 0.0) &
-                            (std::abs(x[i]) < kHalfPi) & finite(alpha) & (factor[i] > 0.0) &
-                            finite(value) & (u > 0.0);
-      answer.accepted[i] = accepted;
-      // The one-station solve's loop takes a second step from here (bemt.cpp, fast_newton).
-      answer.continues[i] = !accepted & up.fine & finite(step) & finite(by_angle) &
-                            (by_angle != 0.0) & (std::abs(x[i]) < kHalfPi) & finite(alpha) &
-                            (factor[i] > 0.0) & finite(value) & (u > 0.0) &
-                            (std::abs(x[i] + step) < kHalfPi);
+      // The evaluation is sound (the momentum form matched, everything finite, a turning
+      // rotor): then its step is either accepted or a start for the one-station solve's second
+      // step (bemt.cpp, fast_newton).
+      const bool sound = up.fine & finite(step) & finite(by_angle) & (by_angle != 0.0) &
+                         (std::abs(x[i]) < kHalfPi) & finite(alpha) & (factor[i] > 0.0) &
+                         finite(value) & (u > 0.0);
+      answer.accepted[i] = sound & small;
+      answer.continues[i] = sound & !small & (std::abs(x[i] + step) < kHalfPi);
       answer.evaluation_angle[i] = x[i];
       answer.slope[i] = by_angle;
       answer.curvature[i] = curvature;

@@ -21,7 +21,6 @@ namespace rotorbeam {
 namespace {
 
 using blade_element_detail::kBemtTolerance;
-using blade_element_detail::kTipOffset;
 using blade_element_detail::rethrow_at_station;
 using station_batch::kChunk;
 using station_batch::LinearSection;
@@ -141,15 +140,14 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
   const ElementConstants e =
       make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
                              cos_pitch_, *linear_polar_);
-  const double tip_radius = rotor_radius() * (1.0 - kTipOffset);
   const auto size = static_cast<int>(stations.size());
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
     gather(stations, tangential, vertical, inflow, begin, n, c);
-    const auto one_station = [&](int i) {
+    const auto one_station = [&](int i, const BemtNewtonState* continued = nullptr) {
       const auto g = static_cast<std::size_t>(begin + i);
-      loads[g] = station_loads(c.x[i], c.tangential[i], c.wind[i], warm_starts[g]);
+      loads[g] = station_loads_from(c.x[i], c.tangential[i], c.wind[i], warm_starts[g], continued);
     };
     if (options_.inflow != InflowKind::bem) {
       ElementChunk out;
@@ -164,6 +162,9 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
       continue;
     }
     // BEMT (D68): the annuli of bemt_section(), solved together, with their loads at φ.
+    // r_s and θ as bemt_section() makes them, inline (calling it per station costs 40–60 ns
+    // of the ≈ 600 ns call).
+    const double tip_radius = rotor_radius() * (1.0 - blade_element_detail::kTipOffset);
     double radius[kChunk], pitch[kChunk];
     for (int i = 0; i < c.lanes; ++i) {
       radius[i] = std::min(hub_radius_ + c.x[i], tip_radius);
@@ -186,10 +187,8 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
     station_batch::solve_bemt_chunk(chunk, warm_starts.data() + begin, answer);
     for (int i = 0; i < n; ++i) {
       if (!answer.accepted[i]) {
-        const auto g = static_cast<std::size_t>(begin + i);
         const BemtNewtonState state = answer.state(i);
-        loads[g] = station_loads_from(c.x[i], c.tangential[i], c.wind[i], warm_starts[g],
-                                      answer.continues[i] ? &state : nullptr);
+        one_station(i, answer.continues[i] ? &state : nullptr);
         continue;
       }
       SectionLoads& l = loads[static_cast<std::size_t>(begin + i)];
