@@ -341,6 +341,19 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
                                           : nullptr;
   int passes = 0;
   double thrust = 0.0, thrust_by_inflow = 0.0, pass_inflow = 0.0, pass_slope = 0.0;
+  // w = T/(2ρA) as momentum_inflow() forms it, so that the unchecked curve below gives its
+  // answer bit for bit; momentum_inflow() itself only where it must report bad input.
+  const double loading_per_thrust = 1.0 / (2.0 * air_density_ * area);  // [1/(kg/m)]
+  const auto momentum = [&](double t) {
+    const double loading = t * loading_per_thrust;
+    if (!(std::isfinite(loading) && std::isfinite(climb_rate) && loading_per_thrust > 0.0 &&
+          loading_per_thrust < std::numeric_limits<double>::infinity())) {
+      return momentum_inflow(t, climb_rate, air_density_, area);  // throws the reason
+    }
+    MomentumInflow inflow = momentum_inflow_of_loading(loading, climb_rate);
+    inflow.by_thrust *= loading_per_thrust;
+    return inflow;
+  };
   MomentumInflow m;
   // One pass over the stations: T(v) and T'(v) (and the loads when kept), then g(v), g'(v).
   const auto residual = [&](double v, double& slope) {
@@ -350,7 +363,7 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
       throw RunError("uniform inflow: the blade-element thrust is " + format_number(thrust) +
                      " N at v_i = " + format_number(v) + " m/s");
     }
-    m = momentum_inflow(thrust, climb_rate, air_density_, area);
+    m = momentum(thrust);
     slope = 1.0 - m.by_thrust * thrust_by_inflow;
     pass_inflow = v;
     pass_slope = slope;
@@ -373,20 +386,19 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     }
   };
   constexpr double kTolerance = 1e-12;  // [m/s]
-  bool solved = false;
+  bool solved = false, speeds_kept = false;
   double start = std::isfinite(warm_start) ? warm_start : 0.0;
   if (memory && memory->valid) {
     // (D70a): the first-order prediction from the last solve, Δv = (v_T ΔT + v_V Δḣ)/(1 − v_T T_v),
     // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p), then one pass and a Newton step δ,
     // accepted when its error bound K δ² is below the tolerance (bemt_acceptance.hpp's rule,
     // K from this slope and the last solve's, at least 1 s/m).
-    double change = 0.0;
-    for (Eigen::Index g = 0; g < size; ++g) {
-      const auto k = static_cast<std::size_t>(g);
-      change += weights[g] *
-                (buffers.lift_by_tangential[k] * (tangential[g] - buffers.last_tangential[k]) +
-                 buffers.by_inflow[k].lift * (vertical[g] - buffers.last_vertical[k]));
-    }
+    // The sum also keeps this evaluation's speeds for the next one; until the answer is in,
+    // the memory is marked stale.
+    memory->valid = false;
+    speeds_kept = true;
+    const double change =
+        blade_element_detail::lift_change_since_kept(weights, tangential, vertical, buffers);
     const UniformInflow& last = memory->last;
     const double predicted =
         last.induced_velocity + (last.by_thrust * options_.num_blades * change +
@@ -427,12 +439,23 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   }
   result.loads_given = keep;
   result.passes = passes;
-  m = momentum_inflow(result.thrust, climb_rate, air_density_, area);
-  result.by_thrust = m.by_thrust;
-  result.by_climb_speed = m.by_climb_speed;
+  // The partials at the answer. In climb or hover with upward thrust v² + V v = w gives them
+  // from v alone, ∂v/∂w = 1/(V + 2v), ∂v/∂V = −v/(V + 2v) (D67), without a second curve
+  // evaluation; v is the root to the tolerance, as the thrust at it is.
+  const double climb_sum = climb_rate + 2.0 * result.induced_velocity;  // V + 2v [m/s]
+  if (result.thrust >= 0.0 && climb_rate >= 0.0 && climb_sum > 0.0 && std::isfinite(climb_sum) &&
+      loading_per_thrust < std::numeric_limits<double>::infinity()) {
+    const double by_loading = 1.0 / climb_sum;
+    result.by_thrust = by_loading * loading_per_thrust;
+    result.by_climb_speed = -result.induced_velocity * by_loading;
+  } else {
+    m = momentum(result.thrust);
+    result.by_thrust = m.by_thrust;
+    result.by_climb_speed = m.by_climb_speed;
+  }
   result.thrust_by_inflow = thrust_by_inflow;
   if (memory) {
-    for (Eigen::Index g = 0; g < size; ++g) {
+    for (Eigen::Index g = 0; g < size && !speeds_kept; ++g) {
       buffers.last_tangential[static_cast<std::size_t>(g)] = tangential[g];
       buffers.last_vertical[static_cast<std::size_t>(g)] = vertical[g];
     }

@@ -2,7 +2,10 @@
 // What blade_element.cpp (one station) and blade_element_grid.cpp (the whole grid at once)
 // share: the tip offset, the BEMT tolerance and how a station's error is reported.
 
+#include <Eigen/Core>
+
 #include "rotorbeam/errors.hpp"
+#include "rotorbeam/model/aerodynamics.hpp"
 
 namespace rotorbeam::blade_element_detail {
 
@@ -16,5 +19,14 @@ inline constexpr double kBemtTolerance = 1e-13;
 /// station x [m] and its radius [m] added (the simulation adds the time).
 [[noreturn, gnu::cold, gnu::noinline]] void rethrow_at_station(const RunError& error, double x,
                                                                double radius);
+
+/// Σ_g W_g (∂ℓ/∂U_t ΔU_t,g + ∂ℓ/∂U_p ΔU_p,g) of (D70a) [N/m], the speeds' changes since the
+/// ones kept in `buffers` (with the kept ∂ℓ/∂U_t and ∂ℓ/∂v_i = ∂ℓ/∂U_p), which it replaces with
+/// these U_t, U_p [m/s]. A vector reduction (blade_element_grid.cpp): a sum carried from
+/// station to station would wait four cycles per station on the addition.
+double lift_change_since_kept(const Eigen::Ref<const Eigen::VectorXd>& weights,
+                              const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                              const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                              const StationLoadBuffers& buffers);
 
 }  // namespace rotorbeam::blade_element_detail

@@ -105,9 +105,13 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
     out.fine[i] = (u > 0.0) & (speed > 1e-150) & (speed < 1e150) &
                   (std::abs(alpha) < std::numeric_limits<double>::infinity());
     if constexpr (kByWind) {
-      // ∂W/∂w = w/W, ∂α_e/∂w = −U_t/W² (element_by_wind).
+      // ∂W/∂w = w/W, ∂α_e/∂w = −U_t/W² (element_by_wind). One division for the four
+      // quotients, 1/W², which runs beside the square root (1/W = W/W² then waits for one
+      // multiplication, not for a division after the root); where the station is `fine`,
+      // 1/W² neither under- nor overflows.
       const double drag_slope = p.drag1 + 2.0 * p.drag2 * alpha;
-      const double w_p = w / speed, alpha_p = -u / speed2;
+      const double by_speed2 = 1.0 / speed2, by_speed = speed * by_speed2;
+      const double w_p = w * by_speed, alpha_p = -u * by_speed2;
       out.lift_by_wind[i] =
           e.dynamic * (w_p * z + speed * ((p.lift_slope * u - drag_slope * w) * alpha_p - drag));
       out.drag_by_wind[i] =
@@ -115,13 +119,36 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
       out.normal_by_wind[i] = out.lift_by_wind[i] * e.cos_pitch + out.drag_by_wind[i] * e.sin_pitch;
       // ∂W/∂U_t = U_t/W, ∂α_e/∂U_t = w/W².
       out.lift_by_tangential[i] =
-          e.dynamic *
-          (u / speed * z + speed * (lift + (p.lift_slope * u - drag_slope * w) * (w / speed2)));
+          e.dynamic * (u * by_speed * z +
+                       speed * (lift + (p.lift_slope * u - drag_slope * w) * (w * by_speed2)));
     }
   }
 }
 
 }  // namespace
+
+double blade_element_detail::lift_change_since_kept(
+    const Eigen::Ref<const Eigen::VectorXd>& weights,
+    const Eigen::Ref<const Eigen::VectorXd>& tangential,
+    const Eigen::Ref<const Eigen::VectorXd>& vertical, const StationLoadBuffers& buffers) {
+  const auto size = static_cast<int>(weights.size());
+  const double* w = weights.data();
+  const double* u = tangential.data();
+  const double* p = vertical.data();
+  const double* by_tangential = buffers.lift_by_tangential.data();
+  const SectionLoads* by_inflow = buffers.by_inflow.data();
+  double* last_u = buffers.last_tangential.data();
+  double* last_p = buffers.last_vertical.data();
+  double change = 0.0;
+#pragma omp simd reduction(+ : change)
+  for (int g = 0; g < size; ++g) {
+    change +=
+        w[g] * (by_tangential[g] * (u[g] - last_u[g]) + by_inflow[g].lift * (p[g] - last_p[g]));
+  }
+  std::copy_n(u, size, last_u);
+  std::copy_n(p, size, last_p);
+  return change;
+}
 
 bool BladeElementAerodynamics::grid_vectorized() const {
   return linear_polar_ != nullptr && !options_.zero_inflow_angle &&
@@ -241,9 +268,10 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
       gather(stations, tangential, vertical, inflow, begin, n, c);
       ElementChunk out;
       element_chunk<true>(e, c, out);
-      bool all_fine = true;
-      for (int i = 0; i < n; ++i) all_fine &= out.fine[i] != 0;
-      if (!all_fine) {
+      std::int64_t all_fine = 1;
+#pragma omp simd reduction(& : all_fine)
+      for (int i = 0; i < n; ++i) all_fine &= out.fine[i];
+      if (all_fine == 0) {
         for (int i = 0; i < n; ++i) {
           if (out.fine[i]) {
             add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
@@ -267,17 +295,16 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
       total += chunk_total;
       by_inflow += chunk_by_inflow;
       if (keep) {
+        SectionLoads* loads = buffers.loads.data() + begin;
+        SectionLoads* by_inflow_out = buffers.by_inflow.data() + begin;
+#pragma omp simd
         for (int i = 0; i < n; ++i) {
-          const auto g = static_cast<std::size_t>(begin + i);
-          buffers.loads[g] = {out.lift[i], out.drag[i], out.normal[i]};
-          buffers.by_inflow[g] = {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]};
+          loads[i] = {out.lift[i], out.drag[i], out.normal[i]};
+          by_inflow_out[i] = {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]};
         }
       }
       if (tangential_kept) {
-        for (int i = 0; i < n; ++i) {
-          buffers.lift_by_tangential[static_cast<std::size_t>(begin + i)] =
-              out.lift_by_tangential[i];
-        }
+        std::copy_n(out.lift_by_tangential, n, buffers.lift_by_tangential.data() + begin);
       }
     }
   }
