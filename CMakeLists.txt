@@ -63,9 +63,10 @@ find_library(SLICOT_LIBRARY slicot REQUIRED)
 target_link_libraries(rotorbeam_care PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 
 # model: parameters, air loads, quadrature, mode shapes, the Dynamics interface, the hub–beam
-# equations and both discretizations. Eigen only; reads and writes no files.
+# equations and both discretizations. Eigen, and LAPACK's dgeev for the beam's eigenvalues
+# (src/model/beam_eigenvalues.hpp); reads and writes no files.
 rotorbeam_module(model model)
-target_link_libraries(rotorbeam_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt m)
+target_link_libraries(rotorbeam_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt m ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 # The loops over the load grid's stations call libmvec's vector elementary functions
 # (src/model/vector_math.hpp): OpenMP's simd directives without its runtime, and no errno.
 set_source_files_properties(src/model/blade_element_grid.cpp src/model/bemt_batch.cpp

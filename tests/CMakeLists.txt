@@ -15,6 +15,9 @@ foreach(source ${TEST_SOURCES})
     target_link_libraries(${name} PRIVATE rotorbeam::care rotorbeam::care_json GTest::gtest_main)
   else()
     target_link_libraries(${name} PRIVATE rotorbeam::rotorbeam GTest::gtest_main)
+    if(name STREQUAL "beam_eigenvalues_test")
+      target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)  # a private helper
+    endif()
     if(name MATCHES "^cli_")
       add_dependencies(${name} rotorbeam_cli)  # end-to-end tests run the built tool
     endif()

@@ -3,14 +3,15 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "model/beam_eigenvalues.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
@@ -544,8 +545,8 @@ void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_h
   const double speed2 = angular_velocity * angular_velocity;
   const double shift = speed2 * sin_alpha_ * sin_alpha_;
   if (ws.lowest_stiffness_eigenvalue < 0.0) {
-    const double omega_1 = natural_frequencies()[0];
-    ws.lowest_stiffness_eigenvalue = omega_1 * omega_1;
+    const std::optional<double> lowest = lowest_eigenvalue(stiffness_sparse_, beam_mass_);
+    ws.lowest_stiffness_eigenvalue = lowest ? *lowest : std::pow(natural_frequencies()[0], 2);
   }
   if (!stiffened_ && shift >= ws.lowest_stiffness_eigenvalue) {
     // Centrifugal softening has cancelled the first mode's stiffness: no stable trim.
@@ -561,18 +562,20 @@ void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_h
     // for the collocated finite differences a test checks it over 0–400 rad/s), so below
     // ω sin α = ω₁₀ the trim is statically stable without this check. Above, the lowest
     // eigenvalue of M_cc⁻¹ (K + ω² K_G) at this speed must exceed ω² sin²α (D62).
-    const Eigen::MatrixXd dynamic = beam_mass_.cwiseInverse().asDiagonal() *
-                                    (stiffness_dense_ + speed2 * centrifugal_stiffness_);
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(dynamic, false);
-    double lowest = solver.eigenvalues()[0].real();
-    for (Eigen::Index i = 1; i < solver.eigenvalues().size(); ++i)
-      lowest = std::min(lowest, solver.eigenvalues()[i].real());
-    if (shift >= lowest) {
+    const Eigen::SparseMatrix<double> stiffened = stiffness_sparse_ + speed2 * centrifugal_sparse_;
+    std::optional<double> lowest = lowest_eigenvalue(stiffened, beam_mass_);
+    if (!lowest) {
+      lowest =
+          general_eigenvalues(beam_mass_.cwiseInverse().asDiagonal() * Eigen::MatrixXd(stiffened))
+              .real()
+              .minCoeff();
+    }
+    if (shift >= *lowest) {
       throw RunError("trim at " + fmt::format("{:f}", angular_velocity) +
                      " rad/s: the spinning beam has no stable static equilibrium (ω sin α = " +
                      std::to_string(std::sqrt(shift)) +
                      " rad/s reaches the lowest centrifugally stiffened bending frequency " +
-                     std::to_string(std::sqrt(std::max(0.0, lowest))) + " rad/s)");
+                     std::to_string(std::sqrt(std::max(0.0, *lowest))) + " rad/s)");
     }
     ws.trim_checked_speed2 = speed2;
   }
@@ -621,29 +624,25 @@ double HubBeamSystem::energy(const Eigen::Ref<const Eigen::VectorXd>& state) con
 Eigen::VectorXd HubBeamSystem::natural_frequencies() const {
   // Hub held fixed: M_cc c̈ + K c = 0.
   const Eigen::MatrixXd dynamic = beam_mass_.cwiseInverse().asDiagonal() * stiffness_dense_;
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(dynamic, false);
-  std::vector<double> omegas;
-  for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i) {
-    omegas.push_back(std::sqrt(std::max(0.0, solver.eigenvalues()[i].real())));
-  }
+  Eigen::VectorXd omegas = general_eigenvalues(dynamic).real().cwiseMax(0.0).cwiseSqrt();
   std::sort(omegas.begin(), omegas.end());
-  return Eigen::Map<Eigen::VectorXd>(omegas.data(), static_cast<Eigen::Index>(omegas.size()));
+  return omegas;
 }
 
 double HubBeamSystem::highest_frequency() const {
-  // Free hub at rest: eliminating ḧ, θ̈ gives (M_cc − N_b C A₀⁻¹ Cᵀ) c̈ + K c = 0,
-  // A₀ = diag(m_H + N_b m_b, I_H + N_b ∫ρA (r+x)²) (D74).
-  const double spin_inertia = parameters_.hub_inertia + blades_ * beam_rotary_inertia_;
-  Eigen::MatrixXd effective_mass = beam_mass_.asDiagonal();
-  effective_mass -= height_border_ * hub_height_border_.transpose() / total_mass_;
-  effective_mass -= angle_border_ * hub_angle_border_.transpose() / spin_inertia;
-  const Eigen::MatrixXd dynamic = effective_mass.lu().solve(stiffness_dense_);
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(dynamic, false);
-  double largest = 0.0;
-  for (Eigen::Index i = 0; i < solver.eigenvalues().size(); ++i) {
-    largest = std::max(largest, std::abs(solver.eigenvalues()[i]));
-  }
-  return std::sqrt(largest);
+  std::call_once(highest_frequency_once_, [this] {
+    // Free hub at rest: eliminating ḧ, θ̈ gives (M_cc − N_b C A₀⁻¹ Cᵀ) c̈ + K c = 0,
+    // A₀ = diag(m_H + N_b m_b, I_H + N_b ∫ρA (r+x)²) (D74).
+    const double spin_inertia = parameters_.hub_inertia + blades_ * beam_rotary_inertia_;
+    Eigen::MatrixXd effective_mass = beam_mass_.asDiagonal();
+    effective_mass -= height_border_ * hub_height_border_.transpose() / total_mass_;
+    effective_mass -= angle_border_ * hub_angle_border_.transpose() / spin_inertia;
+    const Eigen::MatrixXd dynamic = effective_mass.lu().solve(stiffness_dense_);
+    const Eigen::VectorXcd eigenvalues = general_eigenvalues(dynamic);
+    highest_frequency_ =
+        std::sqrt(eigenvalues.size() > 0 ? eigenvalues.cwiseAbs().maxCoeff() : 0.0);
+  });
+  return highest_frequency_;
 }
 
 }  // namespace rotorbeam

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
+#include <mutex>
 #include <utility>
 
 #include "rotorbeam/model/aerodynamics.hpp"
@@ -122,6 +123,10 @@ class HubBeamSystem : public Dynamics {
 
   Parameters parameters_;
   std::shared_ptr<const AerodynamicModel> aerodynamics_;
+  /// highest_frequency(), formed at its first call (one dense eigenproblem, seconds at
+  /// N = 1000; the step checks ask for it more than once); threads may share the system.
+  mutable std::once_flag highest_frequency_once_;
+  mutable double highest_frequency_ = 0.0;  ///< [rad/s]
   int num_coordinates_ = 0;
   Eigen::VectorXd grid_points_;            ///< x_g [m]
   Eigen::VectorXd grid_weights_;           ///< W_g [m]
