@@ -443,8 +443,7 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   // from v alone, ∂v/∂w = 1/(V + 2v), ∂v/∂V = −v/(V + 2v) (D67), without a second curve
   // evaluation; v is the root to the tolerance, as the thrust at it is.
   const double climb_sum = climb_rate + 2.0 * result.induced_velocity;  // V + 2v [m/s]
-  if (result.thrust >= 0.0 && climb_rate >= 0.0 && climb_sum > 0.0 && std::isfinite(climb_sum) &&
-      loading_per_thrust < std::numeric_limits<double>::infinity()) {
+  if (result.thrust >= 0.0 && climb_rate >= 0.0 && climb_sum > 0.0 && std::isfinite(climb_sum)) {
     const double by_loading = 1.0 / climb_sum;
     result.by_thrust = by_loading * loading_per_thrust;
     result.by_climb_speed = -result.induced_velocity * by_loading;
@@ -455,9 +454,11 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   }
   result.thrust_by_inflow = thrust_by_inflow;
   if (memory) {
-    for (Eigen::Index g = 0; g < size && !speeds_kept; ++g) {
-      buffers.last_tangential[static_cast<std::size_t>(g)] = tangential[g];
-      buffers.last_vertical[static_cast<std::size_t>(g)] = vertical[g];
+    if (!speeds_kept) {  // no prediction this time: keep the speeds here
+      for (Eigen::Index g = 0; g < size; ++g) {
+        buffers.last_tangential[static_cast<std::size_t>(g)] = tangential[g];
+        buffers.last_vertical[static_cast<std::size_t>(g)] = vertical[g];
+      }
     }
     *memory = {true, result, climb_rate, pass_inflow, pass_slope};
   }

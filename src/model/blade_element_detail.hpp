@@ -27,6 +27,6 @@ inline constexpr double kBemtTolerance = 1e-13;
 double lift_change_since_kept(const Eigen::Ref<const Eigen::VectorXd>& weights,
                               const Eigen::Ref<const Eigen::VectorXd>& tangential,
                               const Eigen::Ref<const Eigen::VectorXd>& vertical,
-                              const StationLoadBuffers& buffers);
+                              StationLoadBuffers buffers);
 
 }  // namespace rotorbeam::blade_element_detail

@@ -130,7 +130,7 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
 double blade_element_detail::lift_change_since_kept(
     const Eigen::Ref<const Eigen::VectorXd>& weights,
     const Eigen::Ref<const Eigen::VectorXd>& tangential,
-    const Eigen::Ref<const Eigen::VectorXd>& vertical, const StationLoadBuffers& buffers) {
+    const Eigen::Ref<const Eigen::VectorXd>& vertical, StationLoadBuffers buffers) {
   const auto size = static_cast<int>(weights.size());
   const double* w = weights.data();
   const double* u = tangential.data();
