@@ -14,6 +14,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rotorbeam/errors.hpp"
@@ -122,34 +123,36 @@ TEST(GridLoads, AddTheUniformInflowToEveryStation) {
 }
 
 // The uniform inflow solved from its prediction (StationLoadBuffers with a memory: the last
-// solve's v_i, partials, station speeds and ∂ℓ/∂U_t) along a trajectory of small steps with
-// jumps: v_i, thrust and every station's loads equal those of a solve without memory (from
-// v_i = 0, so by find_root_newton to 1e-12 m/s) to the tolerance, and the small steps take
-// one pass over the stations.
+// solve's v_i, partials and the lift's rates per station) along a trajectory of small steps
+// with jumps, in climb (the step on the momentum equation's polynomial form, (D70b)) and in
+// descent through the vortex-ring state (the step on g itself): v_i, thrust and every
+// station's loads equal those of a solve without memory (from v_i = 0, so by find_root_newton
+// to 1e-12 m/s) to the tolerance, and the small steps take one pass over the stations.
 TEST(GridLoads, PredictedUniformInflowEqualsTheSolveWithoutMemory) {
-  for (const int blades : {1, 3}) {
+  for (const auto& [blades, climb_start] : {std::pair{1, 0.2}, {3, 0.2}, {1, -0.5}, {3, -0.5}}) {
     const BladeElementAerodynamics model =
         make_model({InflowKind::uniform, blades, -8.0 * kDegree, true, 21});
     const std::size_t size = 21;
     Eigen::VectorXd weights = Eigen::VectorXd::Constant(21, kLength / 20.0);
     weights[0] = weights[20] = 0.5 * kLength / 20.0;
     std::vector<SectionLoads> loads(size), by_inflow(size), plain_loads(size), plain_by(size);
-    std::vector<double> last_tangential(size), last_vertical(size), lift_by_tangential(size);
+    std::vector<double> lift_rate_tangential(size), lift_rate_vertical(size);
     UniformInflowMemory memory;
-    const StationLoadBuffers kept{loads,         by_inflow,          last_tangential,
-                                  last_vertical, lift_by_tangential, &memory};
+    const StationLoadBuffers kept{loads, by_inflow, lift_rate_tangential, lift_rate_vertical,
+                                  &memory};
     int one_pass = 0, small_steps = 0;
     for (int k = 0; k < 60; ++k) {
       const bool jump = k % 20 == 19;
       const double t = jump ? 0.05 * k : 75e-6 * k;
-      const double climb = jump ? 3.0 : 0.2 + 0.5 * t;
+      const double climb = jump ? 3.0 : climb_start + 0.5 * t;
       const Grid grid = grid_at(21, 80.0 * (1.0 + 0.05 * t), climb, t);
       const UniformInflow predicted =
           model.uniform_inflow(grid.x, weights, grid.tangential, grid.vertical, climb,
                                memory.last.induced_velocity, kept);
       const UniformInflow plain = model.uniform_inflow(
           grid.x, weights, grid.tangential, grid.vertical, climb, 0.0, {plain_loads, plain_by});
-      SCOPED_TRACE("N_b = " + std::to_string(blades) + ", evaluation " + std::to_string(k));
+      SCOPED_TRACE("N_b = " + std::to_string(blades) + ", climb " + std::to_string(climb) +
+                   " m/s, evaluation " + std::to_string(k));
       EXPECT_NEAR(predicted.induced_velocity, plain.induced_velocity, 2e-12);
       EXPECT_NEAR(predicted.thrust, plain.thrust, 1e-11 * std::abs(plain.thrust));
       ASSERT_TRUE(predicted.loads_given);

@@ -334,9 +334,8 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   const Eigen::Index size = stations.size();
   const auto grid_size = static_cast<std::size_t>(size);
   const bool keep = buffers.loads.size() >= grid_size && buffers.by_inflow.size() >= grid_size;
-  UniformInflowMemory* const memory = keep && buffers.last_tangential.size() >= grid_size &&
-                                              buffers.last_vertical.size() >= grid_size &&
-                                              buffers.lift_by_tangential.size() >= grid_size
+  UniformInflowMemory* const memory = keep && buffers.lift_rate_tangential.size() >= grid_size &&
+                                              buffers.lift_rate_vertical.size() >= grid_size
                                           ? buffers.memory
                                           : nullptr;
   int passes = 0;
@@ -354,20 +353,27 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     inflow.by_thrust *= loading_per_thrust;
     return inflow;
   };
-  MomentumInflow m;
-  // One pass over the stations: T(v) and T'(v) (and the loads when kept), then g(v), g'(v).
-  const auto residual = [&](double v, double& slope) {
+  // One pass over the stations at v: T(v) and T'(v) (and the loads when kept).
+  const auto pass = [&](double v) {
     thrust = thrust_pass(stations, weights, tangential, vertical, v, buffers, thrust_by_inflow);
     ++passes;
+    pass_inflow = v;
     if (!std::isfinite(thrust)) {
       throw RunError("uniform inflow: the blade-element thrust is " + format_number(thrust) +
                      " N at v_i = " + format_number(v) + " m/s");
     }
+  };
+  // g(v) and g'(v) from the pass at v.
+  MomentumInflow m;
+  const auto residual_of_pass = [&](double v, double& slope) {
     m = momentum(thrust);
     slope = 1.0 - m.by_thrust * thrust_by_inflow;
-    pass_inflow = v;
     pass_slope = slope;
     return v - m.induced_velocity;
+  };
+  const auto residual = [&](double v, double& slope) {
+    pass(v);
+    return residual_of_pass(v, slope);
   };
   // The answer from the last pass at root − step: its thrust and loads to first order in the
   // step (|step| ≤ 1e-7 m/s or so: the error is round-off).
@@ -386,32 +392,50 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
     }
   };
   constexpr double kTolerance = 1e-12;  // [m/s]
-  bool solved = false, speeds_kept = false;
+  bool solved = false;
   double start = std::isfinite(warm_start) ? warm_start : 0.0;
   if (memory && memory->valid) {
     // (D70a): the first-order prediction from the last solve, Δv = (v_T ΔT + v_V Δḣ)/(1 − v_T T_v),
     // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p), then one pass and a Newton step δ,
     // accepted when its error bound K δ² is below the tolerance (bemt_acceptance.hpp's rule,
-    // K from this slope and the last solve's, at least 1 s/m).
-    // The sum also keeps this evaluation's speeds for the next one; until the answer is in,
-    // the memory is marked stale.
+    // K from this slope and the last solve's, at least 1 s/m). Until the answer is in, the
+    // memory is marked stale.
     memory->valid = false;
-    speeds_kept = true;
-    const double change =
-        blade_element_detail::lift_change_since_kept(weights, tangential, vertical, buffers);
     const UniformInflow& last = memory->last;
+    const double change =
+        blade_element_detail::lift_rate_sum(tangential, vertical, buffers) - memory->lift_rate_sum;
     const double predicted =
         last.induced_velocity + (last.by_thrust * options_.num_blades * change +
                                  last.by_climb_speed * (climb_rate - memory->climb_rate)) /
                                     (1.0 - last.by_thrust * last.thrust_by_inflow);
     if (std::isfinite(predicted)) {
       start = predicted;
-      double slope = 0.0;
-      const double step = -residual(predicted, slope) / slope;
-      const double estimate = bemt_acceptance::curvature_between(
-          memory->pass_inflow, memory->pass_slope, predicted, slope);
+      pass(predicted);
+      double step = 0.0, estimate = 0.0, slope = 0.0;
+      bool upper_root = true;
+      if (climb_rate >= 0.0 && thrust >= 0.0 && 2.0 * predicted + climb_rate > 0.0) {
+        // Climb or hover with upward thrust (D70b): the step on r(v) = v² + V v − T(v)/(2ρA)
+        // = g(v) (v + v_m + V), whose root above −V/2 is g's, needs no square root: the
+        // solve waits on one division after the pass, not on the momentum curve's root and
+        // two divisions. Its slope at the last solve's pass from that pass's v, V and T_v.
+        const double r =
+            predicted * (predicted + climb_rate) - thrust * loading_per_thrust;        // [m²/s²]
+        slope = 2.0 * predicted + climb_rate - loading_per_thrust * thrust_by_inflow;  // [m/s]
+        step = -r / slope;
+        const double last_slope = 2.0 * memory->pass_inflow + memory->climb_rate -
+                                  loading_per_thrust * last.thrust_by_inflow;
+        estimate =
+            bemt_acceptance::curvature_between(memory->pass_inflow, last_slope, predicted, slope);
+        upper_root =
+            2.0 * (predicted + step) + climb_rate > 0.0 && thrust + step * thrust_by_inflow >= 0.0;
+        pass_slope = std::numeric_limits<double>::quiet_NaN();  // g' not formed
+      } else {
+        step = -residual_of_pass(predicted, slope) / slope;
+        estimate = bemt_acceptance::curvature_between(memory->pass_inflow, memory->pass_slope,
+                                                      predicted, slope);
+      }
       const double bound = std::max(std::isfinite(estimate) ? estimate : 0.0, 1.0);
-      if (std::isfinite(step) &&
+      if (std::isfinite(step) && upper_root &&
           (std::abs(step) <= kTolerance ||
            bemt_acceptance::kCurvatureSafety * bound * step * step <= kTolerance)) {
         finish(predicted + step, step);
@@ -454,13 +478,8 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   }
   result.thrust_by_inflow = thrust_by_inflow;
   if (memory) {
-    if (!speeds_kept) {  // no prediction this time: keep the speeds here
-      for (Eigen::Index g = 0; g < size; ++g) {
-        buffers.last_tangential[static_cast<std::size_t>(g)] = tangential[g];
-        buffers.last_vertical[static_cast<std::size_t>(g)] = vertical[g];
-      }
-    }
-    *memory = {true, result, climb_rate, pass_inflow, pass_slope};
+    const double rate_sum = blade_element_detail::lift_rate_sum(tangential, vertical, buffers);
+    *memory = {true, result, climb_rate, pass_inflow, pass_slope, rate_sum};
   }
   return result;
 }

@@ -20,13 +20,13 @@ inline constexpr double kBemtTolerance = 1e-13;
 [[noreturn, gnu::cold, gnu::noinline]] void rethrow_at_station(const RunError& error, double x,
                                                                double radius);
 
-/// Σ_g W_g (∂ℓ/∂U_t ΔU_t,g + ∂ℓ/∂U_p ΔU_p,g) of (D70a) [N/m], the speeds' changes since the
-/// ones kept in `buffers` (with the kept ∂ℓ/∂U_t and ∂ℓ/∂v_i = ∂ℓ/∂U_p), which it replaces with
-/// these U_t, U_p [m/s]. A vector reduction (blade_element_grid.cpp): a sum carried from
-/// station to station would wait four cycles per station on the addition.
-double lift_change_since_kept(const Eigen::Ref<const Eigen::VectorXd>& weights,
-                              const Eigen::Ref<const Eigen::VectorXd>& tangential,
-                              const Eigen::Ref<const Eigen::VectorXd>& vertical,
-                              StationLoadBuffers buffers);
+/// Σ_g (R_t,g U_t,g + R_p,g U_p,g) [N] with the rates R_t = W ∂ℓ/∂U_t, R_p = W ∂ℓ/∂U_p
+/// [N·s/m] kept in `buffers` and speeds U_t, U_p [m/s]: the lift's first-order change between
+/// two evaluations is this sum at the new speeds less the one at the old (D70a). A vector
+/// reduction (blade_element_grid.cpp): a sum carried from station to station would wait four
+/// cycles per station on the addition.
+double lift_rate_sum(const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                     const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                     const StationLoadBuffers& buffers);
 
 }  // namespace rotorbeam::blade_element_detail

@@ -127,27 +127,18 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
 
 }  // namespace
 
-double blade_element_detail::lift_change_since_kept(
-    const Eigen::Ref<const Eigen::VectorXd>& weights,
-    const Eigen::Ref<const Eigen::VectorXd>& tangential,
-    const Eigen::Ref<const Eigen::VectorXd>& vertical, StationLoadBuffers buffers) {
-  const auto size = static_cast<int>(weights.size());
-  const double* w = weights.data();
+double blade_element_detail::lift_rate_sum(const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                                           const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                                           const StationLoadBuffers& buffers) {
+  const auto size = static_cast<int>(tangential.size());
   const double* u = tangential.data();
   const double* p = vertical.data();
-  const double* by_tangential = buffers.lift_by_tangential.data();
-  const SectionLoads* by_inflow = buffers.by_inflow.data();
-  double* last_u = buffers.last_tangential.data();
-  double* last_p = buffers.last_vertical.data();
-  double change = 0.0;
-#pragma omp simd reduction(+ : change)
-  for (int g = 0; g < size; ++g) {
-    change +=
-        w[g] * (by_tangential[g] * (u[g] - last_u[g]) + by_inflow[g].lift * (p[g] - last_p[g]));
-  }
-  std::copy_n(u, size, last_u);
-  std::copy_n(p, size, last_p);
-  return change;
+  const double* by_u = buffers.lift_rate_tangential.data();
+  const double* by_p = buffers.lift_rate_vertical.data();
+  double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+  for (int g = 0; g < size; ++g) sum += by_u[g] * u[g] + by_p[g] * p[g];
+  return sum;
 }
 
 bool BladeElementAerodynamics::grid_vectorized() const {
@@ -235,17 +226,21 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
   const Eigen::Index size = stations.size();
   const bool keep = buffers.loads.size() >= static_cast<std::size_t>(size) &&
                     buffers.by_inflow.size() >= static_cast<std::size_t>(size);
-  const bool tangential_kept = buffers.lift_by_tangential.size() >= static_cast<std::size_t>(size);
-  if (tangential_kept && !grid_vectorized()) {
-    std::fill_n(buffers.lift_by_tangential.begin(), size, 0.0);  // no prediction from U_t
-  }
+  const bool rates_kept = buffers.lift_rate_tangential.size() >= static_cast<std::size_t>(size) &&
+                          buffers.lift_rate_vertical.size() >= static_cast<std::size_t>(size);
   double total = 0.0, by_inflow = 0.0;
+  // A station of the one-station code: no prediction from U_t (its rate 0).
   const auto add = [&](Eigen::Index g, const SectionLoads& l, const SectionLoads& by_wind) {
+    const auto k = static_cast<std::size_t>(g);
     total += weights[g] * l.lift;
     by_inflow += weights[g] * by_wind.lift;
     if (keep) {
-      buffers.loads[static_cast<std::size_t>(g)] = l;
-      buffers.by_inflow[static_cast<std::size_t>(g)] = by_wind;
+      buffers.loads[k] = l;
+      buffers.by_inflow[k] = by_wind;
+    }
+    if (rates_kept) {
+      buffers.lift_rate_tangential[k] = 0.0;
+      buffers.lift_rate_vertical[k] = weights[g] * by_wind.lift;
     }
   };
   const auto one_station = [&](Eigen::Index g) {
@@ -273,15 +268,15 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
       for (int i = 0; i < n; ++i) all_fine &= out.fine[i];
       if (all_fine == 0) {
         for (int i = 0; i < n; ++i) {
-          if (out.fine[i]) {
-            add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
-                {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]});
-          } else {
+          if (!out.fine[i]) {
             one_station(begin + i);
+            continue;
           }
-          if (tangential_kept) {  // the predictor's slope; 0 where the station left the loop
-            buffers.lift_by_tangential[static_cast<std::size_t>(begin + i)] =
-                out.fine[i] ? out.lift_by_tangential[i] : 0.0;
+          add(begin + i, {out.lift[i], out.drag[i], out.normal[i]},
+              {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]});
+          if (rates_kept) {
+            buffers.lift_rate_tangential[static_cast<std::size_t>(begin + i)] =
+                weights[begin + i] * out.lift_by_tangential[i];
           }
         }
         continue;
@@ -303,8 +298,15 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
           by_inflow_out[i] = {out.lift_by_wind[i], out.drag_by_wind[i], out.normal_by_wind[i]};
         }
       }
-      if (tangential_kept) {
-        std::copy_n(out.lift_by_tangential, n, buffers.lift_by_tangential.data() + begin);
+      if (rates_kept) {
+        const double* w = weights.data() + begin;
+        double* by_u = buffers.lift_rate_tangential.data() + begin;
+        double* by_p = buffers.lift_rate_vertical.data() + begin;
+#pragma omp simd
+        for (int i = 0; i < n; ++i) {
+          by_u[i] = w[i] * out.lift_by_tangential[i];
+          by_p[i] = w[i] * out.lift_by_wind[i];
+        }
       }
     }
   }

@@ -48,8 +48,7 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
     grid_inflow_start.resize(static_cast<std::size_t>(grid_size));
     grid_loads.resize(static_cast<std::size_t>(grid_size));
     grid_loads_by_inflow.resize(static_cast<std::size_t>(grid_size));
-    for (auto* v : {&last_tangential, &last_vertical, &lift_by_tangential})
-      v->resize(grid_loads.size());
+    for (auto* v : {&lift_rate_tangential, &lift_rate_vertical}) v->resize(grid_loads.size());
     for (auto* v : {&coordinates, &stiffness, &rhs, &unit, &jacobian_coordinates,
                     &jacobian_velocities, &jacobian_mass_times_c, &jacobian_mass_times_cdot,
                     &centrifugal, &tension, &tension_rate}) {
@@ -78,7 +77,7 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
   /// them beyond the solvers' tolerances (tests/blade_element_test.cpp, grid_loads_test.cpp).
   std::vector<InflowStart> grid_inflow_start;
   std::vector<SectionLoads> grid_loads, grid_loads_by_inflow;
-  std::vector<double> last_tangential, last_vertical, lift_by_tangential;
+  std::vector<double> lift_rate_tangential, lift_rate_vertical;
   UniformInflowMemory inflow_memory;
   /// ∂b/∂v_i at the state, for the Jacobian's inflow term (D71) [N·s/m]
   Eigen::VectorXd inflow_forces;
@@ -168,8 +167,8 @@ std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace&
     workspace.inflow = aerodynamics_->uniform_inflow(
         grid_points_, grid_weights_, workspace.grid_tangential, workspace.grid_vertical, climb_rate,
         workspace.inflow_memory.last.induced_velocity,
-        {workspace.grid_loads, workspace.grid_loads_by_inflow, workspace.last_tangential,
-         workspace.last_vertical, workspace.lift_by_tangential, &workspace.inflow_memory});
+        {workspace.grid_loads, workspace.grid_loads_by_inflow, workspace.lift_rate_tangential,
+         workspace.lift_rate_vertical, &workspace.inflow_memory});
     inflow = workspace.inflow.induced_velocity;
     loads_given = workspace.inflow.loads_given;
   }

@@ -66,14 +66,17 @@ struct UniformInflow {
 
 /// What a uniform inflow solve keeps for the next one in the caller's workspace
 /// (StationLoadBuffers::memory), so that it starts from a first-order prediction of v_i: its
-/// answer and the climb rate it was solved at, the residual's slope at its last pass, and
-/// per station (the buffers' spans) the speeds and ∂ℓ/∂U_t. Default: nothing kept yet.
+/// answer and the climb rate it was solved at, the residual's slope at its last pass, per
+/// station (the buffers' spans) the lift's rates W ∂ℓ/∂U_t and W ∂ℓ/∂U_p, and their sum
+/// against its speeds. Default: nothing kept yet.
 struct UniformInflowMemory {
   bool valid = false;
   UniformInflow last;        ///< the last answer with its partials
   double climb_rate = 0.0;   ///< ḣ it was solved at [m/s]
   double pass_inflow = 0.0;  ///< v_i of its last pass [m/s]
   double pass_slope = 0.0;   ///< ∂g/∂v_i there [-] (g = v − v_i^momentum(T(v)), (D70))
+  /// Σ_g W_g (∂ℓ/∂U_t U_t + ∂ℓ/∂U_p U_p) at its speeds [N]
+  double lift_rate_sum = 0.0;
 };
 
 /// The caller's room for the per-station loads at the solved uniform inflow and their
@@ -82,8 +85,8 @@ struct StationLoadBuffers {
   std::span<SectionLoads> loads;      ///< ℓ, d, f_n at U_p + v_i [N/m]
   std::span<SectionLoads> by_inflow;  ///< their ∂/∂v_i [N·s/m²]
   /// Optional, kept between solves for the prediction (UniformInflowMemory): the last solve's
-  /// U_t, U_p [m/s] and ∂ℓ/∂U_t [N·s/m²] per station, and its answer.
-  std::span<double> last_tangential, last_vertical, lift_by_tangential;
+  /// W_g ∂ℓ/∂U_t and W_g ∂ℓ/∂U_p per station [N·s/m], and its answer.
+  std::span<double> lift_rate_tangential, lift_rate_vertical;
   UniformInflowMemory* memory = nullptr;
 };
 
