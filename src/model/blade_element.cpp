@@ -396,7 +396,8 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
   double start = std::isfinite(warm_start) ? warm_start : 0.0;
   if (memory && memory->valid) {
     // (D70a): the first-order prediction from the last solve, Δv = (v_T ΔT + v_V Δḣ)/(1 − v_T T_v),
-    // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p), then one pass and a Newton step δ,
+    // ΔT = N_b Σ W (∂ℓ/∂U_t ΔU_t + ∂ℓ/∂U_p ΔU_p) (the rates' sum at these speeds less the
+    // kept one), then one pass and a Newton step δ,
     // accepted when its error bound K δ² is below the tolerance (bemt_acceptance.hpp's rule,
     // K from this slope and the last solve's, at least 1 s/m). Until the answer is in, the
     // memory is marked stale.
