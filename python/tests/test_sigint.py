@@ -17,6 +17,14 @@ def interrupt_after(seconds):
     return timer
 
 
+# A process that starts with SIGINT ignored (a background job of a shell without job control,
+# nohup) keeps it so: rotorbeam leaves an ignored SIGINT alone (sigint_is_pythons), so these
+# tests of Ctrl-C need Python's own handler in place.
+needs_pythons_sigint = pytest.mark.skipif(
+    signal.getsignal(signal.SIGINT) is not signal.default_int_handler,
+    reason="SIGINT was ignored or taken over when this process started")
+
+
 @pytest.fixture
 def long_run(root):
     # FD N = 21 under SDRE for 100 s of simulated time: minutes of wall time.
@@ -30,6 +38,7 @@ def assert_keyboard_interrupt_intact():
         time.sleep(5)
 
 
+@needs_pythons_sigint
 def test_sigint_stops_a_long_run(long_run, tmp_path):
     start = time.monotonic()
     interrupt_after(1.0)
@@ -43,6 +52,7 @@ def test_sigint_stops_a_long_run(long_run, tmp_path):
     assert_keyboard_interrupt_intact()
 
 
+@needs_pythons_sigint
 def test_sigint_stops_a_python_controller_loop(long_run):
     cfg = long_run.copy().set("control.mode", "open-loop")
     interrupt_after(1.0)
@@ -63,5 +73,17 @@ def test_a_users_handler_is_left_alone(long_run):
         time.sleep(1.0)  # Python runs the handler once the run has returned
         assert result.ok  # not stopped: the user's handler decides
         assert calls == [signal.SIGINT]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_an_ignored_sigint_stays_ignored(long_run):
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        interrupt_after(0.5)
+        # About 1 s of wall time: the signal arrives during the run, which does not stop.
+        result = rotorbeam.run(long_run.copy().set("time.end", 0.7), progress=False)
+        assert result.ok
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGINT, previous)
