@@ -113,5 +113,16 @@ TEST(BeamEigenvalues, InverseIterationGivesUpWhereItCannotSettle) {
   EXPECT_FALSE(lowest_eigenvalue(string_stiffness(3, 1.0), Eigen::Vector2d(1.0, 1.0)).has_value());
 }
 
+// Where the iteration gives up, the dense spectrum answers: M⁻¹K = diag(1/2, 1) K for the
+// complex pair above has λ = (3 ± i√7)/4, real part 3/4; where it settles, the two agree.
+TEST(BeamEigenvalues, LowestRealEigenvalueFallsBackToTheDenseSpectrum) {
+  Eigen::MatrixXd turning(2, 2);
+  turning << 1.0, -1.0, 1.0, 1.0;
+  EXPECT_NEAR(lowest_real_eigenvalue(turning.sparseView(), Eigen::Vector2d(2.0, 1.0)), 0.75, 1e-14);
+  const Eigen::SparseMatrix<double> k = string_stiffness(50, 1.0);
+  const Eigen::VectorXd m = Eigen::VectorXd::Ones(50);
+  EXPECT_EQ(lowest_real_eigenvalue(k, m), *lowest_eigenvalue(k, m));
+}
+
 }  // namespace
 }  // namespace rotorbeam

@@ -63,4 +63,12 @@ std::optional<double> lowest_eigenvalue(const Eigen::SparseMatrix<double>& stiff
   return std::nullopt;
 }
 
+double lowest_real_eigenvalue(const Eigen::SparseMatrix<double>& stiffness,
+                              const Eigen::VectorXd& mass) {
+  if (const std::optional<double> lowest = lowest_eigenvalue(stiffness, mass)) return *lowest;
+  return general_eigenvalues(mass.cwiseInverse().asDiagonal() * Eigen::MatrixXd(stiffness))
+      .real()
+      .minCoeff();
+}
+
 }  // namespace rotorbeam

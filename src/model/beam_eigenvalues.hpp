@@ -23,4 +23,9 @@ Eigen::VectorXcd general_eigenvalues(Eigen::MatrixXd a);
 std::optional<double> lowest_eigenvalue(const Eigen::SparseMatrix<double>& stiffness,
                                         const Eigen::VectorXd& mass);
 
+/// λ₁ [1/s²] of M⁻¹K as lowest_eigenvalue() gives it, or where that has nothing, the smallest
+/// real part of general_eigenvalues() of the dense M⁻¹K (RunError as that).
+double lowest_real_eigenvalue(const Eigen::SparseMatrix<double>& stiffness,
+                              const Eigen::VectorXd& mass);
+
 }  // namespace rotorbeam

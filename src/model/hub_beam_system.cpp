@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -544,8 +543,8 @@ void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_h
   const double speed2 = angular_velocity * angular_velocity;
   const double shift = speed2 * sin_alpha_ * sin_alpha_;
   if (ws.lowest_stiffness_eigenvalue < 0.0) {
-    const std::optional<double> lowest = lowest_eigenvalue(stiffness_sparse_, beam_mass_);
-    ws.lowest_stiffness_eigenvalue = lowest ? *lowest : std::pow(natural_frequencies()[0], 2);
+    ws.lowest_stiffness_eigenvalue =
+        std::max(0.0, lowest_real_eigenvalue(stiffness_sparse_, beam_mass_));
   }
   if (!stiffened_ && shift >= ws.lowest_stiffness_eigenvalue) {
     // Centrifugal softening has cancelled the first mode's stiffness: no stable trim.
@@ -561,20 +560,14 @@ void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_h
     // for the collocated finite differences a test checks it over 0–400 rad/s), so below
     // ω sin α = ω₁₀ the trim is statically stable without this check. Above, the lowest
     // eigenvalue of M_cc⁻¹ (K + ω² K_G) at this speed must exceed ω² sin²α (D62).
-    const Eigen::SparseMatrix<double> stiffened = stiffness_sparse_ + speed2 * centrifugal_sparse_;
-    std::optional<double> lowest = lowest_eigenvalue(stiffened, beam_mass_);
-    if (!lowest) {
-      lowest =
-          general_eigenvalues(beam_mass_.cwiseInverse().asDiagonal() * Eigen::MatrixXd(stiffened))
-              .real()
-              .minCoeff();
-    }
-    if (shift >= *lowest) {
+    const double lowest =
+        lowest_real_eigenvalue(stiffness_sparse_ + speed2 * centrifugal_sparse_, beam_mass_);
+    if (shift >= lowest) {
       throw RunError("trim at " + fmt::format("{:f}", angular_velocity) +
                      " rad/s: the spinning beam has no stable static equilibrium (ω sin α = " +
                      std::to_string(std::sqrt(shift)) +
                      " rad/s reaches the lowest centrifugally stiffened bending frequency " +
-                     std::to_string(std::sqrt(std::max(0.0, *lowest))) + " rad/s)");
+                     std::to_string(std::sqrt(std::max(0.0, lowest))) + " rad/s)");
     }
     ws.trim_checked_speed2 = speed2;
   }
