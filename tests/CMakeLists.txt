@@ -7,6 +7,11 @@ include(GoogleTest)
 # Tests of the Riccati solver link only it and its JSON reader: it stands alone.
 set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test)
 
+# Each tier's per-test time-out [s]: a unit test that needs a minute has become something else.
+set(ROTORBEAM_TIMEOUT_unit 120)
+set(ROTORBEAM_TIMEOUT_integration 300)
+set(ROTORBEAM_TIMEOUT_slow 1500)
+
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -26,12 +31,26 @@ foreach(source ${TEST_SOURCES})
     ROTORBEAM_CLI="$<TARGET_FILE:rotorbeam_cli>"
     ROTORBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     ROTORBEAM_PROJECT_VERSION="${PROJECT_VERSION}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # Tiers (docs/testing.md): the end-to-end tests of the built tool (cli_*) are `integration`,
+  # the others `unit`; a suite whose name ends in Slow is `slow` (scripts/test.sh --all).
+  if(name MATCHES "^cli_")
+    set(tier integration)
+  else()
+    set(tier unit)
+  endif()
+  gtest_discover_tests(${name} TEST_FILTER "-*Slow.*:*Slow/*" TEST_LIST ${name}_fast
+    DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${tier} TIMEOUT ${ROTORBEAM_TIMEOUT_${tier}})
+  gtest_discover_tests(${name} TEST_FILTER "*Slow.*:*Slow/*" TEST_LIST ${name}_slow
+    DISCOVERY_TIMEOUT 60 PROPERTIES LABELS slow TIMEOUT ${ROTORBEAM_TIMEOUT_slow})
 endforeach()
 
 # The module rules (scripts/check_layout.sh): no I/O in physics headers, short files, no
 # references outside the repository, every module named in the README.
 add_test(NAME Layout.ModuleRules COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layout.sh)
+set_tests_properties(Layout.ModuleRules PROPERTIES LABELS unit)
+# Every test has exactly one tier (scripts/check_test_tiers.sh).
+add_test(NAME Layout.TestTiers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_test_tiers.sh)
+set_tests_properties(Layout.TestTiers PROPERTIES LABELS unit ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}")
 
 # The Dask driver of sweeps (python/rotorbeam/sweep.py) on a LocalCluster: pytest under Debian's
 # python (python3-distributed); skipped (not passed) where distributed is missing.
@@ -44,5 +63,5 @@ if(ROTORBEAM_SYSTEM_PYTHON)
     # build/python: the package with its extension, for the cases run in the workers' processes
     # (without it the driver is loaded by its file and those tests are skipped).
     ENVIRONMENT "ROTORBEAM_CLI=$<TARGET_FILE:rotorbeam_cli>;PYTHONPATH=${CMAKE_BINARY_DIR}/python"
-    TIMEOUT 600 SKIP_REGULAR_EXPRESSION "[0-9]+ skipped")
+    LABELS slow TIMEOUT 600 SKIP_REGULAR_EXPRESSION "[0-9]+ skipped")
 endif()

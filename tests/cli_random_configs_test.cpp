@@ -5,9 +5,10 @@
 // summary.json with a "status", and only finite numbers in every row of timeseries.csv and
 // beam.csv (a diverged run writes its last finite state as its last row).
 //
-// ROTORBEAM_RANDOM_CONFIGS=count (default 500; 60 when ROTORBEAM_SANITIZED is set, as
-// scripts/sanitize.sh does) and ROTORBEAM_RANDOM_SEED=seed (default: fixed, printed) reproduce
-// a run; a failing configuration is printed in full as TOML.
+// Two tiers: 30 cases in the integration tier, 500 in the slow one (60 when ROTORBEAM_SANITIZED
+// is set, as scripts/sanitize.sh does). ROTORBEAM_RANDOM_CONFIGS=count and
+// ROTORBEAM_RANDOM_SEED=seed (default: fixed, printed) reproduce a run; a failing configuration
+// is printed in full as TOML.
 
 #include <algorithm>
 #include <chrono>
@@ -385,6 +386,8 @@ class RandomConfigs : public CliFixture {
     return {};
   }
 
+  void expect_runs_clean(int count, std::uint64_t seed);
+
   std::string run_one(const std::string& config) const {
     const pid_t pid = start("case", config);
     int status = -1, raw = 0;
@@ -400,10 +403,8 @@ std::uint64_t env_number(const char* name, std::uint64_t fallback) {
   return text != nullptr && *text != '\0' ? std::strtoull(text, nullptr, 10) : fallback;
 }
 
-TEST_F(RandomConfigs, ValidConfigurationsRunCleanly) {
-  const bool sanitized = std::getenv("ROTORBEAM_SANITIZED") != nullptr;
-  const int count = static_cast<int>(env_number("ROTORBEAM_RANDOM_CONFIGS", sanitized ? 60 : 500));
-  const std::uint64_t seed = env_number("ROTORBEAM_RANDOM_SEED", 16'3);
+// `count` random configurations from `seed`, two at a time (the CI machine's cores).
+void RandomConfigs::expect_runs_clean(int count, std::uint64_t seed) {
   std::cout << "random configurations: " << count << ", ROTORBEAM_RANDOM_SEED=" << seed
             << std::endl;
   Random random(seed);
@@ -460,6 +461,22 @@ TEST_F(RandomConfigs, ValidConfigurationsRunCleanly) {
     std::cout << " case " << durations[i].second << " " << durations[i].first << " s;";
   }
   std::cout << std::endl;
+}
+
+// The integration tier: a sample of 30 from another seed than the slow tier's, so that each run
+// of the suite tries configurations the other has not.
+TEST_F(RandomConfigs, ValidConfigurationsRunCleanly) {
+  expect_runs_clean(static_cast<int>(env_number("ROTORBEAM_RANDOM_CONFIGS", 30)),
+                    env_number("ROTORBEAM_RANDOM_SEED", 2026));
+}
+
+// The slow tier (scripts/test.sh --all, CI in Release): 500 cases of the fixed seed 163, 60
+// under the sanitizers.
+class RandomConfigsSlow : public RandomConfigs {};
+TEST_F(RandomConfigsSlow, FiveHundredValidConfigurationsRunCleanly) {
+  const bool sanitized = std::getenv("ROTORBEAM_SANITIZED") != nullptr;
+  expect_runs_clean(static_cast<int>(env_number("ROTORBEAM_RANDOM_CONFIGS", sanitized ? 60 : 500)),
+                    env_number("ROTORBEAM_RANDOM_SEED", 16'3));
 }
 
 // Found by the random configurations (seed 163, case 270): the blade element with BEM inflow

@@ -117,14 +117,14 @@ const std::vector<std::string> kOneMode = {"discretization.method=assumed-modes"
 
 // FD N = 21 runs 10 s at its 0.15 ms automatic step: 25–55 s in Release, several minutes under
 // the sanitizers (scripts/sanitize.sh sets ROTORBEAM_SANITIZED), where the one-mode runs below
-// cover the same code.
+// cover the same code. They are the slow tier (a suite named …Slow, tests/CMakeLists.txt).
 bool sanitized() { return std::getenv("ROTORBEAM_SANITIZED") != nullptr; }
 
-TEST(ClosedLoopCriterion, UniformInflowOnFiniteDifferences) {
+TEST(ClosedLoopCriterionSlow, UniformInflowOnFiniteDifferences) {
   if (sanitized()) GTEST_SKIP() << "FD N = 21 for 10 s: Release only";
   expect_the_criterion("uniform", kFiniteDifferences);
 }
-TEST(ClosedLoopCriterion, BemtInflowOnFiniteDifferences) {
+TEST(ClosedLoopCriterionSlow, BemtInflowOnFiniteDifferences) {
   if (sanitized()) GTEST_SKIP() << "FD N = 21 for 10 s: Release only";
   expect_the_criterion("bem", kFiniteDifferences);
 }

@@ -19,6 +19,11 @@ if (BUILD / "python" / "rotorbeam").is_dir() and not os.environ.get("PYTHONPATH"
 import rotorbeam  # noqa: E402
 
 
+def pytest_configure(config):
+    # The test tiers (docs/testing.md): scripts/test.sh runs `-m "not slow"`, --all everything.
+    config.addinivalue_line("markers", "slow: the slow tier, run by scripts/test.sh --all and CI")
+
+
 @pytest.fixture(scope="session")
 def root():
     return ROOT
