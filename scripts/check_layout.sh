@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # The module rules that a reader relies on, checked (a ctest test and a CI step):
-#  - headers of the physics and solver modules (model, control, simulation, care) include no
+#  - headers of the physics and solver modules (aero, model, control, simulation, care) include no
 #    file-format or file-system library: nlohmann, toml++, <fstream>, <filesystem>;
 #  - no file under src/ is longer than 650 lines (a file per idea);
 #  - code cites docs/model.md, never a file outside the repository, and holds no machine path;
-#  - every module folder of include/rotorbeam/ is named in the README's "What is where".
+#  - every module folder of include/rotorbeam/ is named in docs/architecture.md's "What is where"
+#    (the module list moved there from the README).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 failures=0
 fail() { echo "check_layout: $*"; failures=$((failures + 1)); }
 
-for module in model control simulation care; do
+for module in aero model control simulation care; do
   while IFS= read -r hit; do
     fail "physics header includes I/O: $hit"
   done < <(grep -nE '#include *[<"](nlohmann/|toml\+\+/|fstream>|filesystem>)' include/rotorbeam/$module/*.hpp 2>/dev/null)
@@ -26,10 +27,12 @@ while IFS= read -r hit; do
 done < <(git ls-files include src apps tests bench fuzz python examples | grep -vE '\.(json|csv|png)$' |
          xargs grep -nE 'MODEL\.md|\.\./shared|/work/' 2>/dev/null)
 
-where=$(sed -n '/^## What is where/,/^## /p' README.md)
+where=$(sed -n '/^## What is where/,/^## /p' docs/architecture.md)
+[[ -n $where ]] || fail "docs/architecture.md has no \"## What is where\" section"
 for folder in include/rotorbeam/*/; do
   name=$(basename "$folder")
-  grep -q "$name/" <<<"$where" || fail "README's \"What is where\" does not name the module $name/"
+  grep -q "$name/" <<<"$where" ||
+    fail "docs/architecture.md's \"What is where\" does not name the module $name/"
 done
 
 if ((failures > 0)); then

@@ -221,15 +221,15 @@ TEST(Config, EveryChoiceTakesEachOfItsNamesAndNoOther) {
   EXPECT_EQ(choices, 11);  // aerodynamics.inflow and aerodynamics.polar among them
 }
 
-// The README's "Configuration" table: one row per section, "| `[section]` | ... |", whose
-// keys are the bare names in backquotes (values are quoted: `"sdre"`).
-std::map<std::string, std::set<std::string>> readme_configuration_keys() {
-  std::ifstream readme(std::filesystem::path(ROTORBEAM_SOURCE_DIR) / "README.md");
+// The "Sections" table of docs/configuration.md: one row per section, "| `[section]` | ... |",
+// whose keys are the bare names in backquotes (values are quoted: `"sdre"`).
+std::map<std::string, std::set<std::string>> documented_configuration_keys() {
+  std::ifstream page(std::filesystem::path(ROTORBEAM_SOURCE_DIR) / "docs" / "configuration.md");
   std::map<std::string, std::set<std::string>> keys;
   bool in_configuration = false;
-  for (std::string line; std::getline(readme, line);) {
+  for (std::string line; std::getline(page, line);) {
     if (line.rfind("#", 0) == 0) {
-      in_configuration = line == "### Configuration";
+      in_configuration = line == "## Sections";
       continue;
     }
     if (!in_configuration || line.rfind("| `[", 0) != 0) continue;
@@ -252,28 +252,28 @@ std::map<std::string, std::set<std::string>> readme_configuration_keys() {
   return keys;
 }
 
-TEST(Config, ReadmeConfigurationTableHasTheKeysOfTheTable) {
+TEST(Config, ConfigurationPageListsTheKeysOfTheTable) {
   std::map<std::string, std::set<std::string>> table;
   for (const ConfigKey& entry : config_keys())
     table[section_of(entry.key)].insert(name_of(entry.key));
-  const std::map<std::string, std::set<std::string>> readme = readme_configuration_keys();
-  ASSERT_FALSE(readme.empty()) << "no Configuration table in README.md";
+  const std::map<std::string, std::set<std::string>> documented = documented_configuration_keys();
+  ASSERT_FALSE(documented.empty()) << "no Sections table in docs/configuration.md";
   std::set<std::string> sections;
   for (const auto& [section, names] : table) sections.insert(section);
-  for (const auto& [section, names] : readme) sections.insert(section);
+  for (const auto& [section, names] : documented) sections.insert(section);
   for (const std::string& section : sections) {
     SCOPED_TRACE("[" + section + "]");
     const std::set<std::string> in_table =
         table.count(section) ? table.at(section) : std::set<std::string>{};
-    const std::set<std::string> in_readme =
-        readme.count(section) ? readme.at(section) : std::set<std::string>{};
+    const std::set<std::string> in_page =
+        documented.count(section) ? documented.at(section) : std::set<std::string>{};
     for (const std::string& name : in_table) {
-      EXPECT_TRUE(in_readme.count(name))
-          << section << "." << name << " is not in the README's table";
+      EXPECT_TRUE(in_page.count(name))
+          << section << "." << name << " is not in docs/configuration.md's table";
     }
-    for (const std::string& name : in_readme) {
+    for (const std::string& name : in_page) {
       EXPECT_TRUE(in_table.count(name))
-          << "the README lists " << section << "." << name << ", which is not a key";
+          << "docs/configuration.md lists " << section << "." << name << ", which is not a key";
     }
   }
 }
