@@ -20,7 +20,7 @@ done
 fd=examples/finite_difference.toml
 "$tool" modes "$fd" --speed 0,50,100 >"$out/modes.json"
 "$tool" campbell "$fd" --speeds 0:200:21 --no-plot --quiet --out "$out/campbell" >/dev/null
-"$tool" linearize "$fd" --speed 80 --out "$out/linearize" >/dev/null 2>&1 || true
+"$tool" linearize "$fd" --speed 80 --out "$out/linearize" >/dev/null
 "$tool" hover "$fd" --no-plot --quiet --out "$out/hover" >/dev/null
 for spec in pitch_speed_grid soak_200; do
   "$tool" sweep "examples/sweeps/$spec.toml" --quiet --out "$out/sweep_$spec" >/dev/null
