@@ -12,7 +12,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(ROTORBEAM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                         -fno-omit-frame-pointer -g)
+                         -fno-omit-frame-pointer -gline-tables-only)
 
 set(rotorbeam_model_sources)
 foreach(module rotorbeam_model rotorbeam_control rotorbeam_simulation rotorbeam_config)

@@ -15,7 +15,10 @@ build_dir=$(realpath -m "${BUILD_DIR:-build-fuzz}")
 jobs=${FUZZ_JOBS:-1}
 scripts/install-dependencies.sh clang libclang-rt-14-dev
 
+# -O1 with line tables only: what a finding's stack needs, at about half the compile time of
+# RelWithDebInfo's -O2 -g (scripts/sanitize.sh).
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DROTORBEAM_FUZZ=ON -DROTORBEAM_BUILD_TESTS=OFF -DROTORBEAM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build_dir" --target config_fuzzer polar_csv_fuzzer sweep_spec_fuzzer -j"$(nproc)"

@@ -7,10 +7,16 @@ include(GoogleTest)
 # Tests of the Riccati solver link only it and its JSON reader: it stands alone.
 set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test)
 
-# Each tier's per-test time-out [s]: a unit test that needs a minute has become something else.
-set(ROTORBEAM_TIMEOUT_unit 120)
-set(ROTORBEAM_TIMEOUT_integration 300)
-set(ROTORBEAM_TIMEOUT_slow 1500)
+# Each tier's per-test time-out [s] in Release: a unit test that needs a minute has become
+# something else. The sanitizers run the code several times slower: there they are scaled.
+if(ROTORBEAM_SANITIZE)
+  set(timeout_scale 5)
+else()
+  set(timeout_scale 1)
+endif()
+math(EXPR ROTORBEAM_TIMEOUT_unit "120 * ${timeout_scale}")
+math(EXPR ROTORBEAM_TIMEOUT_integration "300 * ${timeout_scale}")
+math(EXPR ROTORBEAM_TIMEOUT_slow "1500 * ${timeout_scale}")
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${TEST_SOURCES})
