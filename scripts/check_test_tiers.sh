@@ -17,7 +17,7 @@ for test in json.load(sys.stdin)["tests"]:
             labels = set(prop["value"])
     found = labels & tiers
     if len(found) != 1:
-        untiered.append(f"{test[\"name\"]} (labels: {sorted(labels) or \"none\"})")
+        untiered.append("%s (labels: %s)" % (test["name"], ", ".join(sorted(labels)) or "none"))
     else:
         counts[found.pop()] += 1
 print("test tiers: " + ", ".join(f"{tier} {counts[tier]}" for tier in ("unit", "integration", "slow")))
