@@ -12,12 +12,11 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "rotorbeam/analysis/hover.hpp"
+#include "rotorbeam/analysis/hover_sweep.hpp"
 #include "rotorbeam/config/config.hpp"
 #include "rotorbeam/config/number_list.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/output_writer.hpp"
-#include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/study/progress_display.hpp"
 #include "support.hpp"
 
@@ -52,77 +51,48 @@ void run(const HoverArguments& arguments) {
   const RunConfig config = load_run_config(arguments.config_path, arguments.overrides);
   for (const std::string& warning : config.warnings)
     std::cerr << "rotorbeam: warning: " << warning << '\n';
-  std::vector<double> pitches_deg = {config.parameters.angle_of_attack / kDegree};
-  if (!arguments.pitch.empty()) pitches_deg = parse_number_list(arguments.pitch, "--pitch");
-  for (double pitch : pitches_deg) {
-    if (!(std::abs(pitch) < 90.0)) {
-      throw InputError("--pitch " + fmt::format("{:g}", pitch) +
-                       ": a collective pitch must lie strictly between -90 and 90 deg");
-    }
-  }
-  if (!std::isfinite(arguments.climb))
-    throw InputError("--climb: must be a finite climb speed [m/s]");
-  if (arguments.speed != -1.0 && !(arguments.speed > 0.0 && std::isfinite(arguments.speed)))
-    throw InputError("--speed " + fmt::format("{:g}", arguments.speed) +
-                     ": must be a positive spin rate [rad/s]");
-  if (!(config.parameters.air_density > 0.0))
-    throw InputError("environment.air_density = 0: hover performance needs air");
-  // Bad input before any file: every pitch's model is built (and checked) first.
-  std::vector<std::unique_ptr<HubBeamSystem>> systems;
-  for (double pitch : pitches_deg) {
-    Parameters p = config.parameters;
-    p.angle_of_attack = pitch * kDegree;
-    systems.push_back(make_discretization(p, config.discretization));
-  }
+  HoverSweepOptions options;
+  options.pitches_deg = {config.parameters.angle_of_attack / kDegree};
+  if (!arguments.pitch.empty()) options.pitches_deg = parse_number_list(arguments.pitch, "--pitch");
+  if (arguments.speed != -1.0) options.angular_velocity = arguments.speed;
+  options.climb_speed = arguments.climb;
+  // Bad input before any file: the sweep checks its options and builds every pitch's model.
+  const HoverSweep sweep(config.parameters, config.discretization, std::move(options));
   const std::filesystem::path directory =
       arguments.out.empty() ? "results/" + config.name + "-hover" : arguments.out;
   prepare_analysis_directory(directory, {"hover.csv", "hover.json", "hover.png"},
                              arguments.overwrite);
 
+  // Each pitch is a hover-speed search and a trim: seconds for fine meshes and long lists.
+  ProgressDisplay display(progress_style_for(stderr, arguments.quiet), stderr, "hover");
+  const std::vector<HoverSweepPoint> points =
+      sweep.run(&stop, [&display](std::size_t done, std::size_t total) {
+        display.update_count(done, total, "pitches");
+      });
   nlohmann::json summary;
   summary["configuration"] = config.to_json();
-  summary["aerodynamics"] = systems.front()->aerodynamics().name();
+  summary["aerodynamics"] = sweep.system(0).aerodynamics().name();
   summary["climb_speed"] = arguments.climb;
-  nlohmann::json points = nlohmann::json::array();
+  nlohmann::json points_json = nlohmann::json::array();
   std::ostringstream csv;
   csv << "pitch_deg,omega_rad_s,climb_m_s,hover_omega_rad_s,thrust_N,torque_Nm,power_W,CT,CP,"
          "figure_of_merit,tip_deflection_m,steady_climb_m_s\n";
-  // Each pitch is a hover-speed search and a trim: seconds for fine meshes and long lists.
-  ProgressDisplay display(progress_style_for(stderr, arguments.quiet), stderr, "hover");
-  std::size_t done = 0;
-  for (std::size_t i = 0; i < systems.size() && !stop.load(); ++i, ++done) {
-    display.update_count(i, systems.size(), "pitches");
-    const HubBeamSystem& system = *systems[i];
-    // The hover speed: the Ω at which the thrust carries the weight m g.
-    double hover_speed = NAN;
-    try {
-      hover_speed = hover_angular_velocity(system);
-    } catch (const RunError&) {
-      // no speed lifts the weight at this pitch (e.g. zero or negative lift): NaN in the table
-    }
-    const double speed = arguments.speed > 0.0 ? arguments.speed : hover_speed;
-    if (!std::isfinite(speed)) {
-      throw RunError("pitch " + fmt::format("{:g}", pitches_deg[i]) +
-                     " deg: no spin rate lifts the weight; give --speed");
-    }
-    const HoverPoint point = hover_point(system, speed, arguments.climb);
-    double climb_rate = NAN;
-    try {
-      climb_rate = steady_climb_rate(system, speed);
-    } catch (const RunError&) {
-    }
+  for (const HoverSweepPoint& row : points) {
+    const HoverPoint& point = row.performance;
     csv << fmt::format(
         "{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
         "{:.10g},{:.10g},{:.10g}\n",
-        pitches_deg[i], speed, arguments.climb, hover_speed, point.thrust, point.torque,
-        point.power, point.thrust_coefficient, point.power_coefficient, point.figure_of_merit,
-        point.tip_deflection, climb_rate);
+        row.pitch_deg, row.angular_velocity, arguments.climb, row.hover_angular_velocity,
+        point.thrust, point.torque, point.power, point.thrust_coefficient, point.power_coefficient,
+        point.figure_of_merit, point.tip_deflection, row.steady_climb_rate);
+    const auto finite_or_null = [](double value) {
+      return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+    };
     nlohmann::json j;
-    j["pitch_deg"] = pitches_deg[i];
-    j["omega"] = speed;
-    j["hover_omega"] = std::isfinite(hover_speed) ? nlohmann::json(hover_speed) : nlohmann::json();
-    j["steady_climb_rate"] =
-        std::isfinite(climb_rate) ? nlohmann::json(climb_rate) : nlohmann::json();
+    j["pitch_deg"] = row.pitch_deg;
+    j["omega"] = row.angular_velocity;
+    j["hover_omega"] = finite_or_null(row.hover_angular_velocity);
+    j["steady_climb_rate"] = finite_or_null(row.steady_climb_rate);
     j["thrust"] = point.thrust;
     j["torque"] = point.torque;
     j["power"] = point.power;
@@ -139,25 +109,26 @@ void run(const HoverArguments& arguments) {
     j["span"]["lift_coefficient"] = vector_json(point.lift_coefficient);
     j["span"]["thrust_per_length"] = vector_json(point.thrust_per_length);
     j["span"]["deflection"] = vector_json(point.deflection);
-    points.push_back(j);
+    points_json.push_back(j);
   }
   display.finish();
-  const bool interrupted = done < systems.size();
+  const std::size_t done = points.size();
+  const bool interrupted = done < sweep.size();
   summary["status"] = interrupted ? "interrupted" : "ok";
   summary["pitches_done"] = done;
-  summary["pitches_total"] = systems.size();
-  summary["points"] = points;
+  summary["pitches_total"] = sweep.size();
+  summary["points"] = points_json;
   write_text_atomically(directory / "hover.csv", csv.str());
   write_json_atomically(directory / "hover.json", summary);
   if (interrupted) {
     throw RunError("interrupted after " + std::to_string(done) + " of " +
-                   std::to_string(systems.size()) + " pitches; those are in " + directory.string());
+                   std::to_string(sweep.size()) + " pitches; those are in " + directory.string());
   }
   if (arguments.plot)
     run_python_script("analysis_plots.py", {"hover", directory.string()}, "hover figure",
                       directory);
-  std::cout << "rotorbeam hover: " << systems.size() << " pitch"
-            << (systems.size() == 1 ? "" : "es") << "; files in " << directory.string() << '\n';
+  std::cout << "rotorbeam hover: " << sweep.size() << " pitch" << (sweep.size() == 1 ? "" : "es")
+            << "; files in " << directory.string() << '\n';
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // The analyses of analysis/: frequencies at speed, the Campbell diagram, the linearization
 // about the hover trim, hover/climb performance. Results as dicts of NumPy arrays and the JSON
 // of the CLI's files (io/analysis_files.hpp) for the lists.
-#include <fmt/format.h>
 #include <pybind11/complex.h>
 
 #include <cmath>
@@ -9,7 +8,7 @@
 
 #include "bindings.hpp"
 #include "rotorbeam/analysis/campbell.hpp"
-#include "rotorbeam/analysis/hover.hpp"
+#include "rotorbeam/analysis/hover_sweep.hpp"
 #include "rotorbeam/analysis/linearization.hpp"
 #include "rotorbeam/analysis/rotating_frequencies.hpp"
 #include "rotorbeam/config/config.hpp"
@@ -116,66 +115,31 @@ py::dict linearization(const RunConfig& config, double speed) {
   return out;
 }
 
-// hover(config, pitches [deg] or None, speed or None, climb): `rotorbeam hover`'s loop
-// (apps/rotorbeam/hover_command.cpp) with its checks and messages, without the files: per
-// pitch the scalars of hover.csv/hover.json and, rows by pitch, the spanwise arrays of
-// hover.json's "span" (angles in degrees, as there).
+// hover(config, pitches [deg] or None, speed or None, climb): the sweep of `rotorbeam hover`
+// (analysis/hover_sweep.hpp) without the files: per pitch the scalars of hover.csv/hover.json
+// and, rows by pitch, the spanwise arrays of hover.json's "span" (angles in degrees, as there).
 py::dict hover(const RunConfig& config, const std::optional<std::vector<double>>& pitch,
                const std::optional<double>& speed, double climb) {
   constexpr double kDegree = std::numbers::pi / 180.0;
-  const std::vector<double> pitches_deg =
+  HoverSweepOptions options;
+  options.pitches_deg =
       pitch ? *pitch : std::vector<double>{config.parameters.angle_of_attack / kDegree};
-  if (pitches_deg.empty())
-    throw InputError("--pitch: empty; expected a collective pitch [deg] or a list of them");
-  for (double p : pitches_deg) {
-    if (!(std::abs(p) < 90.0)) {
-      throw InputError("--pitch " + fmt::format("{:g}", p) +
-                       ": a collective pitch must lie strictly between -90 and 90 deg");
-    }
-  }
-  if (!std::isfinite(climb)) throw InputError("--climb: must be a finite climb speed [m/s]");
-  if (speed && !(*speed > 0.0 && std::isfinite(*speed)))
-    throw InputError("--speed " + fmt::format("{:g}", *speed) +
-                     ": must be a positive spin rate [rad/s]");
-  if (!(config.parameters.air_density > 0.0))
-    throw InputError("environment.air_density = 0: hover performance needs air");
-  std::vector<std::unique_ptr<HubBeamSystem>> systems;
-  for (double p : pitches_deg) {
-    Parameters parameters = config.parameters;
-    parameters.angle_of_attack = p * kDegree;
-    systems.push_back(make_discretization(parameters, config.discretization));
-  }
-
-  const auto n = static_cast<Eigen::Index>(systems.size());
-  Eigen::VectorXd omega(n), hover_omega(n), steady_climb(n);
-  std::vector<HoverPoint> points;
+  options.angular_velocity = speed;
+  options.climb_speed = climb;
+  const HoverSweep sweep(config.parameters, config.discretization, std::move(options));
+  std::vector<HoverSweepPoint> results;
   {
     py::gil_scoped_release release;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const HubBeamSystem& system = *systems[static_cast<std::size_t>(i)];
-      double hover_speed = NAN;
-      try {
-        hover_speed = hover_angular_velocity(system);
-      } catch (const RunError&) {
-        // no speed lifts the weight at this pitch: NaN, as in hover.csv
-      }
-      const double w = speed ? *speed : hover_speed;
-      if (!std::isfinite(w)) {
-        throw RunError("pitch " + fmt::format("{:g}", pitches_deg[static_cast<std::size_t>(i)]) +
-                       " deg: no spin rate lifts the weight; give --speed");
-      }
-      points.push_back(hover_point(system, w, climb));
-      double climb_rate = NAN;
-      try {
-        climb_rate = steady_climb_rate(system, w);
-      } catch (const RunError&) {
-      }
-      omega[i] = w;
-      hover_omega[i] = hover_speed;
-      steady_climb[i] = climb_rate;
-    }
+    results = sweep.run();
   }
-
+  const auto n = static_cast<Eigen::Index>(results.size());
+  const auto column = [&](double HoverSweepPoint::*member) {
+    Eigen::VectorXd v(n);
+    for (Eigen::Index i = 0; i < n; ++i) v[i] = results[static_cast<std::size_t>(i)].*member;
+    return v;
+  };
+  std::vector<HoverPoint> points;
+  for (const HoverSweepPoint& result : results) points.push_back(result.performance);
   const auto scalars = [&](double HoverPoint::*member) {
     Eigen::VectorXd v(n);
     for (Eigen::Index i = 0; i < n; ++i) v[i] = points[static_cast<std::size_t>(i)].*member;
@@ -189,14 +153,13 @@ py::dict hover(const RunConfig& config, const std::optional<std::vector<double>>
     return rows;
   };
   py::dict out;
-  out["method"] = to_string(systems.front()->method());
-  out["aerodynamics"] = systems.front()->aerodynamics().name();
+  out["method"] = to_string(sweep.system(0).method());
+  out["aerodynamics"] = sweep.system(0).aerodynamics().name();
   out["climb_speed"] = climb;
-  out["pitch_deg"] = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
-      pitches_deg.data(), static_cast<Eigen::Index>(pitches_deg.size())));
-  out["omega"] = omega;
-  out["hover_omega"] = hover_omega;
-  out["steady_climb_rate"] = steady_climb;
+  out["pitch_deg"] = column(&HoverSweepPoint::pitch_deg);
+  out["omega"] = column(&HoverSweepPoint::angular_velocity);
+  out["hover_omega"] = column(&HoverSweepPoint::hover_angular_velocity);
+  out["steady_climb_rate"] = column(&HoverSweepPoint::steady_climb_rate);
   out["thrust"] = scalars(&HoverPoint::thrust);
   out["torque"] = scalars(&HoverPoint::torque);
   out["power"] = scalars(&HoverPoint::power);
