@@ -217,6 +217,13 @@ const std::map<std::string, Generator>& generators() {
       return number_text(200.0 * r.log_uniform(0.1, 10.0));
     };
     g["control.r_force"] = g["control.r_torque"];
+    // The PD law's gains (used with control.mode = "pd", which the shapes do not pick).
+    g["control.pd_kp"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(4000.0 * r.log_uniform(0.1, 10.0));
+    };
+    g["control.pd_kd"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(150.0 * r.log_uniform(0.1, 10.0));
+    };
     g["control.rate_hz"] = [](Random& r, const Values&, const Shape&) {
       return number_text(r.chance(0.5) ? 0.0 : r.uniform(100.0, 2000.0));
     };

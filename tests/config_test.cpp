@@ -89,6 +89,8 @@ const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_value
       {"control.model.modes", {"3", 3}},
       {"control.model.nodes", {"11", 11}},
       {"control.omega_ref", {"60", 60.0}},
+      {"control.pd_kd", {"90", 90.0}},
+      {"control.pd_kp", {"2500", 2500.0}},
       {"control.q_angle", {"1", 1.0}},
       {"control.q_climb_rate", {"2", 2.0}},
       {"control.q_deflection", {"3", 3.0}},
@@ -531,7 +533,12 @@ TEST(Config, ControlRanges) {
   for (const std::string key : {"control.r_torque", "control.r_force"}) {
     expect_error("", {key + "=0"}, {key + " = 0", "positive"});
   }
-  expect_error("", {"control.mode=pid"}, {"control.mode = \"pid\"", "\"open-loop\", \"sdre\""});
+  for (const std::string key : {"control.pd_kp", "control.pd_kd"}) {  // (D75), any mode
+    EXPECT_EQ(input_error("", {key + "=0"}), "") << key;
+    expect_error("", {key + "=-1"}, {key + " = -1", "zero or positive"});
+  }
+  expect_error("", {"control.mode=pid"},
+               {"control.mode = \"pid\"", "\"open-loop\", \"sdre\", \"pd\""});
   expect_error("", {"control.inputs=force"}, {"control.inputs", "\"force+torque\""});
   expect_error("", {"control.beam_weighting=x"}, {"control.beam_weighting"});
   expect_error("", {"control.sdc=x"}, {"control.sdc"});

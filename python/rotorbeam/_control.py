@@ -59,8 +59,10 @@ class SdreController(_LibraryController):
 
 
 class PdController(_LibraryController):
-    """A PD law on the hub angle, in C++: T = kp (θ(0) + ω_d t − θ) + kd (ω_d − θ̇), saturated at
-    ±torque_limit (0 = none), F = 0, updated at ``rate_hz`` (0 = every step). The reference
+    """The library's PD law on the hub angle (control.mode = "pd", docs/model.md (D75)):
+    T = kp (θ(0) + ω_d t − θ) + kd (ω_d − θ̇) with kp [N·m/rad], kd [N·m·s/rad], saturated at
+    ±torque_limit [N·m] (0 = none), F = 0, updated at ``rate_hz`` (0 = every step); ω_d is
+    ``omega_ref`` (default control.omega_ref). Negative gains raise ConfigError. The reference
     point for a controller written in Python (bench/python_bench.py)."""
 
     def __init__(self, config: ConfigLike, kp: float, kd: float, omega_ref: Optional[float] = None,

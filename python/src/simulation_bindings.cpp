@@ -1,5 +1,5 @@
 // Stepping the plant from Python (rotorbeam.Simulation) and the library's controllers as
-// objects (rotorbeam.SdreController; a PD law in C++ for the benchmark of Python controllers).
+// objects (rotorbeam.SdreController, rotorbeam.PdController: control/pd_controller.hpp).
 //
 // Simulation::run_until is the loop of simulation/simulation.cpp (simulate) from the current
 // step on: the controller sampled at its rate and held in between, a row at every multiple of
@@ -12,6 +12,7 @@
 #include "bindings.hpp"
 #include "controllers.hpp"
 #include "rotorbeam/control/controller_factory.hpp"
+#include "rotorbeam/control/pd_controller.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/controller_json.hpp"
 #include "rotorbeam/model/discretization.hpp"
@@ -26,35 +27,6 @@ std::string seconds_text(double t) {
   std::snprintf(text, sizeof text, "%g s", t);
   return text;
 }
-
-/// A PD law on the hub angle against the reference θ_d = θ(0) + ω_d t: T = kp (θ_d − θ) +
-/// kd (ω_d − θ̇), saturated at ±torque_limit (0 = none), F = 0. The same law as the Python one
-/// of bench/python_bench.py, for the cost of a controller written in Python.
-class PdController final : public Controller {
- public:
-  PdController(double kp, double kd, double omega_ref, double initial_angle, double torque_limit,
-               double rate_hz)
-      : kp_(kp),
-        kd_(kd),
-        omega_ref_(omega_ref),
-        initial_angle_(initial_angle),
-        torque_limit_(torque_limit),
-        period_(rate_hz > 0.0 ? 1.0 / rate_hz : 0.0) {}
-  void update(double time, const Eigen::Ref<const Eigen::VectorXd>& x,
-              Eigen::Ref<Eigen::VectorXd> u) override {
-    const double angle_error = initial_angle_ + omega_ref_ * time - x[state_index::kAngle];
-    const double speed_error = omega_ref_ - x[state_index::kAngularVelocity];
-    double torque = kp_ * angle_error + kd_ * speed_error;
-    if (torque_limit_ > 0.0) torque = std::clamp(torque, -torque_limit_, torque_limit_);
-    u[input_index::kForce] = 0.0;
-    u[input_index::kTorque] = torque;
-  }
-  double update_period() const override { return period_; }
-  std::string name() const override { return "pd"; }
-
- private:
-  double kp_, kd_, omega_ref_, initial_angle_, torque_limit_, period_;
-};
 
 class Simulation {
  public:
@@ -267,14 +239,18 @@ void bind_simulation(py::module_& m) {
       "make_pd_controller",
       [](const RunConfig& config, double kp, double kd, double omega_ref, double torque_limit,
          double rate_hz) {
+        const PdGains gains{.kp = kp,
+                            .kd = kd,
+                            .omega_ref = omega_ref,
+                            .torque_limit = torque_limit,
+                            .rate_hz = rate_hz};
         return bind_controller(config, [&](const Dynamics&) {
-          return std::make_unique<PdController>(kp, kd, omega_ref, config.initial.angle,
-                                                torque_limit, rate_hz);
+          return std::make_unique<PdController>(gains, config.initial.angle);
         });
       },
       py::arg("config"), py::arg("kp"), py::arg("kd"), py::arg("omega_ref"),
       py::arg("torque_limit"), py::arg("rate_hz"),
-      "A PD law on the hub angle in C++ (benchmarks of Python controllers)");
+      "The PD law on the hub angle of control/pd_controller.hpp (docs/model.md (D75))");
 
   py::class_<Simulation>(m, "Simulation", "The plant stepped from Python; see rotorbeam.Simulation")
       .def(py::init<const RunConfig&>(), py::arg("config"))

@@ -280,15 +280,17 @@ const std::vector<KeyEntry>& key_table() {
                  },
                  {}});
     // [control]
-    t.push_back(choice(
-        {"control.mode", "", "\"open-loop\"", "constant inputs, or the SDRE speed controller"},
-        ROTORBEAM_OPTION(control.mode), kControlModes));
+    t.push_back(
+        choice({"control.mode", "", "\"open-loop\"",
+                "constant inputs, the SDRE speed controller, or the PD law on the hub angle"},
+               ROTORBEAM_OPTION(control.mode), kControlModes));
     t.push_back(number({"control.torque", "N·m", "0.0", "open loop: constant hub torque T"},
                        ROTORBEAM_OPTION(control.torque)));
     t.push_back(number({"control.force", "N", "0.0", "open loop: constant vertical hub force F"},
                        ROTORBEAM_OPTION(control.force)));
-    t.push_back(number({"control.omega_ref", "rad/s", "80.0", "SDRE: reference spin rate ω_d"},
-                       ROTORBEAM_OPTION(control.omega_ref)));
+    t.push_back(
+        number({"control.omega_ref", "rad/s", "80.0", "SDRE and PD: reference spin rate ω_d"},
+               ROTORBEAM_OPTION(control.omega_ref)));
     t.push_back(number({"control.ramp_time", "s", "0.0",
                         "SDRE: ω_d ramps linearly from θ̇(0) over this time; 0 = a step"},
                        ROTORBEAM_OPTION(control.ramp_time)));
@@ -315,6 +317,12 @@ const std::vector<KeyEntry>& key_table() {
                        ROTORBEAM_OPTION(control.r_torque)));
     t.push_back(number({"control.r_force", "1/N^2", "200.0", "SDRE weight R on the force F"},
                        ROTORBEAM_OPTION(control.r_force)));
+    t.push_back(number({"control.pd_kp", "N·m/rad", "4000.0",
+                        "PD: gain k_p on the hub angle error θ(0) + ω_d t − θ"},
+                       ROTORBEAM_OPTION(control.pd_kp)));
+    t.push_back(number(
+        {"control.pd_kd", "N·m·s/rad", "150.0", "PD: gain k_d on the spin rate error ω_d − θ̇"},
+        ROTORBEAM_OPTION(control.pd_kd)));
     t.push_back(choice({"control.beam_weighting", "", "\"per-coordinate\"",
                         "SDRE: beam weights per coordinate (the paper's) or on the integrals"},
                        ROTORBEAM_OPTION(control.beam_weighting), kBeamWeightings));

@@ -21,6 +21,8 @@ void ControlOptions::validate() const {
     require_at_least(key, value, 0.0, false, "an input weight must be positive");
   }
   require_finite("control.omega_ref", omega_ref, "rad/s");
+  require_at_least("control.pd_kp", pd_kp, 0.0, true, "must be zero or positive [N·m/rad]");
+  require_at_least("control.pd_kd", pd_kd, 0.0, true, "must be zero or positive [N·m·s/rad]");
   require_at_least("control.ramp_time", ramp_time, 0.0, true, "must be zero or positive [s]");
   require_at_least("control.rate_hz", rate_hz, 0.0, true,
                    "must be positive [Hz] (or 0 to update at every step)");

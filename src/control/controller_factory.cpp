@@ -1,5 +1,7 @@
 #include "rotorbeam/control/controller_factory.hpp"
 
+#include "rotorbeam/control/pd_controller.hpp"
+
 namespace rotorbeam {
 
 std::unique_ptr<Controller> make_controller(const ControlOptions& control,
@@ -10,6 +12,8 @@ std::unique_ptr<Controller> make_controller(const ControlOptions& control,
   if (control.mode == ControlMode::open_loop) {
     return std::make_unique<ConstantInput>(control.force, control.torque);
   }
+  if (control.mode == ControlMode::pd)
+    return std::make_unique<PdController>(control, initial.angle);
   DiscretizationOptions model_options = plant_discretization;
   if (control.model.method) model_options.method = *control.model.method;
   if (control.model.nodes != 0) model_options.nodes = control.model.nodes;

@@ -31,7 +31,7 @@ nlohmann::json optional_number(const std::optional<double>& value) {
 nlohmann::json case_metrics(const RunConfig& config, const Trace& trace,
                             const RunOutcome& outcome) {
   const nlohmann::json& summary = outcome.summary;
-  const bool tracking = config.control.mode == ControlMode::sdre;
+  const bool tracking = config.control.mode != ControlMode::open_loop;
   const ResponseMetrics m =
       response_metrics(trace, config.control.omega_ref, config.parameters.length);
   double peak_torque = m.peak_torque;

@@ -1,6 +1,7 @@
 #pragma once
 // What the user chooses about control ([control] in the configuration). Open loop applies
-// constant inputs; "sdre" is the state-dependent Riccati controller of docs/model.md §10.
+// constant inputs; "sdre" is the state-dependent Riccati controller of docs/model.md §10,
+// "pd" the PD law on the hub angle of (D75).
 // Each closed choice is an enum; to_string gives its name in configurations, messages and
 // files (config/ parses the names).
 
@@ -12,8 +13,8 @@
 
 namespace rotorbeam {
 
-/// control.mode: constant inputs, or the SDRE controller.
-enum class ControlMode { open_loop, sdre };
+/// control.mode: constant inputs, the SDRE controller, or the PD law.
+enum class ControlMode { open_loop, sdre, pd };
 /// control.inputs: the SDRE controller acts on T alone, or on [F, T] (paper eq. 39).
 enum class ControlInputs { torque, force_and_torque };
 /// control.beam_weighting: Q on each beam coordinate (the paper's), or on (1/L)∫v² and (1/L)∫v̇².
@@ -26,19 +27,22 @@ enum class SdcMethod { secant, jacobian };
 enum class RiccatiUpdate { newton, direct };
 
 /// Every value of each choice, in the order messages list them.
-inline constexpr std::array kControlModes{ControlMode::open_loop, ControlMode::sdre};
+inline constexpr std::array kControlModes{ControlMode::open_loop, ControlMode::sdre,
+                                          ControlMode::pd};
 inline constexpr std::array kControlInputs{ControlInputs::torque, ControlInputs::force_and_torque};
 inline constexpr std::array kBeamWeightings{BeamWeighting::per_coordinate, BeamWeighting::integral};
 inline constexpr std::array kSdcMethods{SdcMethod::secant, SdcMethod::jacobian};
 inline constexpr std::array kRiccatiUpdates{RiccatiUpdate::newton, RiccatiUpdate::direct};
 
-/// "open-loop" | "sdre".
+/// "open-loop" | "sdre" | "pd".
 constexpr const char* to_string(ControlMode mode) {
   switch (mode) {
     case ControlMode::open_loop:
       return "open-loop";
     case ControlMode::sdre:
       return "sdre";
+    case ControlMode::pd:
+      return "pd";
   }
   return "?";
 }
@@ -101,7 +105,7 @@ struct ControlOptions {
   double torque = 0.0;  ///< constant hub torque T [N·m]
   double force = 0.0;   ///< constant vertical hub force F [N]
 
-  // SDRE (docs/model.md §10).
+  // SDRE (docs/model.md §10) and PD (D75).
   double omega_ref = 80.0;  ///< reference spin rate ω_d [rad/s]
   double ramp_time = 0.0;   ///< ω_d ramps linearly from θ̇(0) over this time [s]; 0 = step
   ControlInputs inputs = ControlInputs::torque;
@@ -116,6 +120,10 @@ struct ControlOptions {
   double r_force = 200.0;            ///< R on F [1/N²]
   BeamWeighting beam_weighting = BeamWeighting::per_coordinate;
   SdcMethod sdc = SdcMethod::secant;
+  // PD (D75): T = k_p (θ(0) + ω_d t − θ) + k_d (ω_d − θ̇).
+  double pd_kp = 4000.0;  ///< k_p, on the hub angle error [N·m/rad]
+  double pd_kd = 150.0;   ///< k_d, on the spin rate error [N·m·s/rad]
+
   double rate_hz = 0.0;       ///< control updates per second; 0 = every step [Hz]
   double torque_limit = 0.0;  ///< |T| saturation [N·m]; 0 = none
   RiccatiUpdate riccati = RiccatiUpdate::newton;

@@ -11,8 +11,9 @@
 
 namespace rotorbeam {
 
-/// Open loop or SDRE for `plant`, a discretization of `parameters` by `plant_discretization`,
-/// starting from `initial`. `export_sink` receives exported Riccati problems (SDRE only).
+/// Open loop, SDRE or PD (D75) for `plant`, a discretization of `parameters` by
+/// `plant_discretization`, starting from `initial`. `export_sink` receives exported Riccati
+/// problems (SDRE only).
 std::unique_ptr<Controller> make_controller(const ControlOptions& control,
                                             const Parameters& parameters,
                                             const DiscretizationOptions& plant_discretization,
