@@ -29,7 +29,10 @@ struct Setup {
 };
 Setup setup(DiscretizationMethod method, int model) {
   rotorbeam::Parameters p;
+  p.centrifugal_stiffening = false;  // the paper's beam (preset "paper")
   rotorbeam::DiscretizationOptions o;
+  o.aerodynamics = rotorbeam::AerodynamicsKind::flat_plate;
+  o.blade_element = rotorbeam::BladeElementOptions{};
   o.method = method;
   o.nodes = 21;
   o.modes = 1;

@@ -18,12 +18,16 @@
 namespace {
 
 std::unique_ptr<rotorbeam::HubBeamSystem> make_system(bool finite_differences, int size) {
+  // The paper's model (preset "paper"): the flat plate, no centrifugal stiffening.
   rotorbeam::DiscretizationOptions options;
+  options.aerodynamics = rotorbeam::AerodynamicsKind::flat_plate;
   options.method = finite_differences ? rotorbeam::DiscretizationMethod::finite_difference
                                       : rotorbeam::DiscretizationMethod::assumed_modes;
   options.nodes = finite_differences ? size : 21;
   options.modes = finite_differences ? 1 : size;
-  return rotorbeam::make_discretization(rotorbeam::Parameters{}, options);
+  rotorbeam::Parameters parameters;
+  parameters.centrifugal_stiffening = false;
+  return rotorbeam::make_discretization(parameters, options);
 }
 
 void rotating_frequencies(benchmark::State& state, bool fd, int size) {

@@ -48,6 +48,7 @@ std::unique_ptr<HubBeamSystem> make_system(rotorbeam::DiscretizationMethod metho
   rotorbeam::Parameters parameters = benchmark_parameters();
   parameters.centrifugal_stiffening = stiffening;
   rotorbeam::DiscretizationOptions options;
+  options.aerodynamics = rotorbeam::AerodynamicsKind::flat_plate;  // the paper's (D15)
   options.method = method;
   if (method == rotorbeam::DiscretizationMethod::finite_difference) {
     options.nodes = size;

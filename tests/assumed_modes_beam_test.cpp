@@ -14,13 +14,13 @@ namespace {
 using testing::analytic_cantilever_frequency;
 using testing::flat_plate;
 
-AssumedModesBeam make_beam(int modes, const Parameters& p = Parameters{}) {
+AssumedModesBeam make_beam(int modes, const Parameters& p = testing::paper_parameters()) {
   return AssumedModesBeam(p, flat_plate(p), modes);
 }
 
 // The clamped-free modes are the exact eigenfunctions, so the frequencies are exact.
 TEST(AssumedModesBeam, FrequenciesEqualTheAnalyticValues) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   for (int modes : {1, 5, 20, 40}) {
     const Eigen::VectorXd omegas = make_beam(modes, p).natural_frequencies();
     ASSERT_EQ(omegas.size(), modes);
@@ -32,7 +32,7 @@ TEST(AssumedModesBeam, FrequenciesEqualTheAnalyticValues) {
 }
 
 TEST(AssumedModesBeam, GalerkinMatricesAreTheModalOnes) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const AssumedModesBeam beam = make_beam(20, p);
   const double rho_a = p.mass_per_length(), length = p.length;
   const Eigen::MatrixXd expected_mass = rho_a * length * Eigen::MatrixXd::Identity(20, 20);
@@ -47,7 +47,7 @@ TEST(AssumedModesBeam, GalerkinMatricesAreTheModalOnes) {
 // Static tip deflection under gravity with the hub fixed converges to ρA g L⁴/(8EI) as
 // modes are added.
 TEST(AssumedModesBeam, StaticTipDeflectionConvergesAsModesAreAdded) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const double exact =
       -p.mass_per_length() * p.gravity * std::pow(p.length, 4) / (8 * p.bending_stiffness());
   double previous = 1.0;
@@ -78,7 +78,7 @@ TEST(AssumedModesBeam, ArrowSolveEqualsDenseSolve) {
 }
 
 TEST(AssumedModesBeam, ProjectsTheInitialShapeByLeastSquares) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const AssumedModesBeam beam = make_beam(6, p);
   const auto shape = [&](double x) {
     return default_tip_deflection(p.angle_of_attack) * uniform_load_shape(x, p.length);

@@ -133,7 +133,7 @@ Drifts drifts(const HubBeamSystem& system, double blades, double step) {
 // expressions by far more: the factors sit where the Lagrangian puts them.
 TEST(BladeCount, InvariantsHoldWithTheirBladeCountFactors) {
   for (bool stiffening : {false, true}) {
-    Parameters p = testing::without_air(Parameters{});
+    Parameters p = testing::without_air(testing::paper_parameters());
     p.centrifugal_stiffening = stiffening;
     const std::shared_ptr<const AerodynamicModel> three = blade_elements(p, 3);
     const FiniteDifferenceBeam fd(p, three, 11);
@@ -184,7 +184,7 @@ TEST(BladeCount, InvariantsHoldWithTheirBladeCountFactors) {
 // air, with flexible blades, with or without stiffening.
 TEST(BladeCount, ThreeBladesAreOneBladeOnAThirdOfTheHub) {
   for (bool stiffening : {false, true}) {
-    Parameters p;
+    Parameters p = testing::paper_parameters();
     p.centrifugal_stiffening = stiffening;
     Parameters third = p;
     third.hub_mass /= 3.0;
@@ -235,7 +235,7 @@ TEST(BladeCount, ThreeBladesAreOneBladeOnAThirdOfTheHub) {
 // spins up at T / (I_H + N_b J_0), J_0 = ρA [(r+L)³ − r³]/3, and falls freely. (N_b = 1's
 // inertia would spin it up 1.9 times faster.)
 TEST(BladeCount, StiffBladesSpinUpLikeARigidRotor) {
-  Parameters p = testing::without_air(Parameters{});
+  Parameters p = testing::without_air(testing::paper_parameters());
   p.youngs_modulus *= 1e6;
   const AssumedModesBeam rotor(p, blade_elements(p, 3), 2);
   Eigen::VectorXd x = initial_state(rotor, InitialConditions{.tip_deflection = 0.0});
@@ -257,7 +257,7 @@ TEST(BladeCount, StiffBladesSpinUpLikeARigidRotor) {
 // exact for the blade element without inflow in hover (φ = 0, C_L = 2πα); the hover point there
 // has thrust (m_H + N_b m_b) g and needs no force.
 TEST(BladeCount, HoverSpeedCarriesTheHubAndEveryBlade) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const double lift_coefficient = 2.0 * std::numbers::pi * p.angle_of_attack;
   const double cubes = std::pow(p.hub_radius + p.length, 3) - std::pow(p.hub_radius, 3);
   for (int blades : {1, 3, 5}) {
@@ -275,7 +275,7 @@ TEST(BladeCount, HoverSpeedCarriesTheHubAndEveryBlade) {
 // The steady climb rate with N_b blades (D73): N_b times one blade's thrust at that climb rate
 // (from the one-blade model, no inflow) equals the weight of the hub and N_b blades.
 TEST(BladeCount, SteadyClimbCarriesTheHubAndEveryBlade) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.angle_of_attack = 8.0 * kDegree;
   const FiniteDifferenceBeam three(p, blade_elements(p, 3), 21);
   const FiniteDifferenceBeam one(p, blade_elements(p, 1), 21);
@@ -294,7 +294,7 @@ TEST(BladeCount, SteadyClimbCarriesTheHubAndEveryBlade) {
 // (diag(0, 0, N_b K), M) built from the N_b-blade mass matrix.
 TEST(BladeCount, HubHeldFactsDoNotDependOnTheBladeCount) {
   for (bool stiffening : {false, true}) {
-    Parameters p;
+    Parameters p = testing::paper_parameters();
     p.centrifugal_stiffening = stiffening;
     const FiniteDifferenceBeam one(p, blade_elements(p, 1), 21);
     const FiniteDifferenceBeam three(p, blade_elements(p, 3), 21);
@@ -323,7 +323,7 @@ TEST(BladeCount, HubHeldFactsDoNotDependOnTheBladeCount) {
 // Jacobian is the central differences of ẋ, with N_b = 3, uniform inflow and stiffening (the
 // N_b-fold Coriolis, tension and ∂M_θθ/∂c terms of the θ row).
 TEST(BladeCount, ArrowSolveAndJacobianWithThreeBlades) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.centrifugal_stiffening = true;
   const FiniteDifferenceBeam rotor(p, blade_elements(p, 3, InflowKind::uniform), 11);
   const Eigen::VectorXd x = testing::excited_state(rotor);

@@ -19,6 +19,7 @@
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/momentum_inflow.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -59,8 +60,8 @@ Eigen::VectorXd moving_state(const Dynamics& d, double climb, double spin) {
 // models agree to round-off through the whole system (derivative, Jacobian, trim).
 TEST(BladeElement, ZeroInflowAngleFlatPlateIsThePapersModel) {
   for (const auto method : kDiscretizationMethods) {
-    Parameters p;
-    DiscretizationOptions paper;
+    Parameters p = testing::paper_parameters();
+    DiscretizationOptions paper = testing::paper_discretization();
     paper.method = method;
     paper.modes = 3;
     DiscretizationOptions element = paper;
@@ -98,7 +99,7 @@ TEST(BladeElement, ZeroInflowAngleFlatPlateIsThePapersModel) {
 TEST(BladeElement, StateJacobianIncludesTheInflowAndMatchesFiniteDifferences) {
   for (const auto inflow : kInflowKinds) {
     for (const auto method : kDiscretizationMethods) {
-      Parameters p;
+      Parameters p = testing::paper_parameters();
       const auto system = make_discretization(
           p, blade_element_options(inflow, method,
                                    method == DiscretizationMethod::finite_difference ? 11 : 2));
@@ -143,7 +144,7 @@ TEST(BladeElement, StateJacobianIncludesTheInflowAndMatchesFiniteDifferences) {
 // The uniform inflow is the unique root of an increasing function (D70): any warm start gives
 // the same v_i to the solver's 1e-12 m/s, and it satisfies momentum theory with its thrust.
 TEST(BladeElement, UniformInflowIsIndependentOfTheWarmStartAndBalancesMomentum) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   BladeElementOptions options;
   options.num_blades = 2;
   options.inflow = InflowKind::uniform;
@@ -179,7 +180,7 @@ TEST(BladeElement, UniformInflowIsIndependentOfTheWarmStartAndBalancesMomentum) 
 // The systems of the warm-start tests: FD N = 21 and AM n = 1 with that inflow.
 std::unique_ptr<HubBeamSystem> warm_start_system(InflowKind inflow, DiscretizationMethod method) {
   return make_discretization(
-      Parameters{},
+      testing::paper_parameters(),
       blade_element_options(inflow, method,
                             method == DiscretizationMethod::finite_difference ? 21 : 1));
 }
@@ -277,7 +278,7 @@ TEST(BladeElement, AnAngleOutsideTheTableStopsTheRunWithTimeStationAndAngle) {
     void record(double, const Eigen::Ref<const Eigen::VectorXd>&,
                 const Eigen::Ref<const Eigen::VectorXd>&) override {}
   } recorder;
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.angle_of_attack = 2.0 * kDegree;
   DiscretizationOptions o =
       blade_element_options(InflowKind::none, DiscretizationMethod::finite_difference, 11);
@@ -310,7 +311,7 @@ TEST(BladeElement, AnAngleOutsideTheTableStopsTheRunWithTimeStationAndAngle) {
 }
 
 double hover_thrust_coefficient(InflowKind inflow, int nodes, double climb) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.youngs_modulus *= 1e3;  // a stiff beam: the static deflection plays no part in the loads
   p.angle_of_attack = 8.0 * kDegree;
   DiscretizationOptions o =
@@ -348,7 +349,7 @@ TEST(BladeElement, ThrustFallsMonotonicallyWithClimbSpeed) {
 // the uniform inflow is momentum theory's for the thrust, and the steady climb rate found
 // makes the thrust equal the weight.
 TEST(BladeElement, HoverPointObeysMomentumTheoryAndTheSteadyClimbCarriesTheWeight) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.angle_of_attack = 5.0 * kDegree;
   const auto system = make_discretization(
       p, blade_element_options(InflowKind::uniform, DiscretizationMethod::finite_difference, 21));

@@ -22,7 +22,7 @@ using testing::without_air;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-Parameters stiffened(Parameters p = Parameters{}) {
+Parameters stiffened(Parameters p = testing::paper_parameters()) {
   p.centrifugal_stiffening = true;
   return p;
 }
@@ -307,7 +307,7 @@ TEST(CentrifugalStiffening, StateJacobianAndInputMatrixMatchDifferenceQuotients)
 TEST(CentrifugalStiffening, SpinInertiaCarriesTheTensionTerm) {
   for (const auto& [fd, size] : {std::pair{true, 11}, {false, 4}}) {
     const auto beam = make(stiffened(), fd, size);
-    const auto plain = make(Parameters{}, fd, size);
+    const auto plain = make(testing::paper_parameters(), fd, size);
     const int n = beam->num_beam_coordinates();
     const Eigen::VectorXd c = Eigen::VectorXd::Random(n) * 0.05;
     const Eigen::MatrixXd m = beam->mass_matrix(c);

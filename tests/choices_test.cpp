@@ -51,9 +51,14 @@ TEST(Choices, DefaultsAreThoseOfTheStrings) {
   EXPECT_EQ(control.sdc, SdcMethod::secant);
   EXPECT_EQ(control.riccati, RiccatiUpdate::newton);
   EXPECT_FALSE(control.model.method.has_value());  // the plant's
+  // The physical rotor, as a configuration's defaults (tests/config_test.cpp compares all).
   const DiscretizationOptions discretization;
   EXPECT_EQ(discretization.method, DiscretizationMethod::finite_difference);
-  EXPECT_EQ(discretization.aerodynamics, AerodynamicsKind::flat_plate);
+  EXPECT_EQ(discretization.aerodynamics, AerodynamicsKind::blade_element);
+  EXPECT_EQ(discretization.blade_element.inflow, InflowKind::bem);
+  ASSERT_NE(discretization.polar, nullptr);
+  EXPECT_EQ(discretization.polar->name(), "linear");
+  EXPECT_TRUE(Parameters{}.centrifugal_stiffening);
   EXPECT_EQ(TimeOptions{}.integrator, IntegratorKind::rk4);
   EXPECT_EQ(SimulationSummary{}.status, SimulationStatus::ok);
 }

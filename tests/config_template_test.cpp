@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
 #include "rotorbeam/config/config.hpp"
 #include "rotorbeam/errors.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -98,6 +100,73 @@ TEST(ConfigTemplate, PresetsAreTheirOverridesOfTheDefaults) {
   EXPECT_EQ(paper.control.omega_ref, 80.0);
   EXPECT_EQ(paper.discretization.nodes, 21);
   EXPECT_EQ(paper.parameters.angle_of_attack, parse_run_config("", "e").parameters.angle_of_attack);
+}
+
+// ONE set of defaults: a default-constructed RunConfig (the library's structs) is the key
+// table's defaults (an empty TOML), every key through the JSON the configuration writes, and
+// the options that have no key (the blade-element polar object, the test-only flags) too.
+TEST(ConfigTemplate, StructDefaultsAreTheKeyTablesDefaults) {
+  const RunConfig structs;
+  const RunConfig table = parse_run_config("", "empty.toml");
+  const nlohmann::json a = structs.to_json(), b = table.to_json();
+  for (const ConfigKey& key : config_keys()) {
+    const nlohmann::json::json_pointer pointer("/" + [&] {
+      std::string path = key.key;
+      std::replace(path.begin(), path.end(), '.', '/');
+      return path;
+    }());
+    EXPECT_EQ(a.at(pointer), b.at(pointer)) << key.key << ": the struct's default differs";
+  }
+  EXPECT_EQ(a, b);
+  // The polar the blade elements use: the same linear polar, coefficient for coefficient.
+  ASSERT_NE(structs.discretization.polar, nullptr);
+  ASSERT_NE(table.discretization.polar, nullptr);
+  EXPECT_EQ(structs.discretization.polar->name(), table.discretization.polar->name());
+  for (double alpha : {-0.3, -0.05, 0.0, 0.087, 0.2, 0.5}) {
+    const PolarCoefficients x = structs.discretization.polar->coefficients(alpha);
+    const PolarCoefficients y = table.discretization.polar->coefficients(alpha);
+    EXPECT_EQ(x.lift, y.lift) << alpha;
+    EXPECT_EQ(x.drag, y.drag) << alpha;
+  }
+  EXPECT_EQ(structs.discretization.blade_element.zero_inflow_angle,
+            table.discretization.blade_element.zero_inflow_angle);
+  EXPECT_EQ(structs.initial.tip_deflection, table.initial.tip_deflection);
+  EXPECT_EQ(structs.control.model.method, table.control.model.method);
+  // The struct of each layer on its own is the same physics: the physical rotor.
+  EXPECT_TRUE(Parameters{}.centrifugal_stiffening);
+  EXPECT_EQ(DiscretizationOptions{}.aerodynamics, AerodynamicsKind::blade_element);
+  EXPECT_EQ(DiscretizationOptions{}.blade_element.inflow, InflowKind::bem);
+}
+
+// The library's presets are the overrides of config_presets() on those defaults: what
+// `rotorbeam init --preset NAME` writes, read back.
+TEST(ConfigTemplate, LibraryPresetsAreTheInitFilesPresets) {
+  for (const ConfigPreset& preset : config_presets()) {
+    SCOPED_TRACE(preset.name);
+    EXPECT_EQ(preset_run_config(preset.name).to_json(),
+              parse_run_config(commented_configuration(&preset), "init.toml").to_json());
+  }
+  const RunConfig paper = paper_preset();
+  EXPECT_EQ(paper.to_json(), preset_run_config("paper").to_json());
+  EXPECT_FALSE(paper.parameters.centrifugal_stiffening);  // the paper's model
+  EXPECT_EQ(paper.discretization.aerodynamics, AerodynamicsKind::flat_plate);
+  const RunConfig rotor = rotor_preset();
+  EXPECT_TRUE(rotor.parameters.centrifugal_stiffening);
+  EXPECT_EQ(rotor.discretization.aerodynamics, AerodynamicsKind::blade_element);
+  EXPECT_EQ(rotor.discretization.blade_element.inflow, InflowKind::bem);
+  EXPECT_EQ(rotor.control.ramp_time, 1.0);
+  // Further overrides come after the preset's; an unknown name lists the presets.
+  EXPECT_EQ(preset_run_config("paper", {"control.omega_ref=50"}).control.omega_ref, 50.0);
+  EXPECT_THROW(preset_run_config("heli"), InputError);
+}
+
+// The tests' "paper model" (tests/test_support.hpp) is the paper preset's model.
+TEST(ConfigTemplate, TheTestsPaperModelIsThePaperPresets) {
+  const RunConfig paper = paper_preset();
+  RunConfig helpers = paper;
+  helpers.parameters = testing::paper_parameters();
+  helpers.discretization = testing::paper_discretization();
+  EXPECT_EQ(helpers.to_json(), paper.to_json());
 }
 
 TEST(ConfigTemplate, UnknownPresetNamesThePresets) {

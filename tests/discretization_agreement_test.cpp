@@ -5,13 +5,15 @@
 
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
 
 double tip_at_one_second(DiscretizationMethod method, int nodes, int modes) {
-  const Parameters p;  // α = 5°, air on
-  const auto system = make_discretization(p, {.method = method, .nodes = nodes, .modes = modes});
+  const Parameters p = testing::paper_parameters();  // α = 5°, air on
+  const auto system = make_discretization(
+      p, testing::paper_discretization({.method = method, .nodes = nodes, .modes = modes}));
   ConstantInput spin_up(0.0, 0.5);  // T = 0.5 N·m
   NullRecorder nothing;
   SimulationOptions options;

@@ -15,14 +15,14 @@ using testing::analytic_cantilever_frequency;
 using testing::flat_plate;
 using testing::observed_order;
 
-FiniteDifferenceBeam make_beam(int nodes, const Parameters& p = Parameters{}) {
+FiniteDifferenceBeam make_beam(int nodes, const Parameters& p = testing::paper_parameters()) {
   return FiniteDifferenceBeam(p, flat_plate(p), nodes);
 }
 
 // The first three FD frequencies against (β_i L)² √(EI/(ρA L⁴)), converging at
 // order 2 ± 0.15 between N = 21, 41, 81.
 TEST(FiniteDifferenceBeam, FrequenciesConvergeAtSecondOrderToTheCantileverValues) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const int meshes[] = {21, 41, 81};
   double errors[3][3];
   for (int m = 0; m < 3; ++m) {
@@ -41,7 +41,7 @@ TEST(FiniteDifferenceBeam, FrequenciesConvergeAtSecondOrderToTheCantileverValues
 
 // Static tip deflection under its own weight, hub fixed: ρA g L⁴ / (8 EI).
 TEST(FiniteDifferenceBeam, StaticTipDeflectionUnderGravityConvergesAtSecondOrder) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const double exact =
       -p.mass_per_length() * p.gravity * std::pow(p.length, 4) / (8 * p.bending_stiffness());
   const auto error = [&](int nodes) {
@@ -59,7 +59,7 @@ TEST(FiniteDifferenceBeam, StaticTipDeflectionUnderGravityConvergesAtSecondOrder
 
 // docs/model.md (D34): the ghost-node rows, written out.
 TEST(FiniteDifferenceBeam, StiffnessRowsNearTheEndsAreTheGhostNodeRows) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const int nodes = 9;
   const FiniteDifferenceBeam beam = make_beam(nodes, p);
   const double dx = beam.node_spacing();
@@ -97,7 +97,7 @@ TEST(FiniteDifferenceBeam, ArrowSolveEqualsDenseSolve) {
 }
 
 TEST(FiniteDifferenceBeam, MassMatrixHoldsTheTotalMassAndRotaryInertia) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const FiniteDifferenceBeam beam = make_beam(22, p);
   const Eigen::MatrixXd m = beam.mass_matrix(Eigen::VectorXd::Zero(21));
   EXPECT_NEAR(m(0, 0), p.total_mass(), 1e-12);

@@ -47,7 +47,7 @@ Drift drift_over_one_second(const HubBeamSystem& system, double step) {
 
 TEST(Invariants, FiniteDifferencesConserveMomentaOnAnyMesh) {
   for (bool stiffening : {false, true}) {
-    Parameters p = testing::without_air(Parameters{});
+    Parameters p = testing::without_air(testing::paper_parameters());
     p.centrifugal_stiffening = stiffening;
     for (int nodes : {6, 21}) {
       const FiniteDifferenceBeam beam(p, testing::flat_plate(p), nodes);
@@ -76,7 +76,7 @@ TEST(Invariants, FiniteDifferencesConserveMomentaOnAnyMesh) {
 
 TEST(Invariants, AssumedModesConserveMomentaAndEnergy) {
   for (bool stiffening : {false, true}) {
-    Parameters p = testing::without_air(Parameters{});
+    Parameters p = testing::without_air(testing::paper_parameters());
     p.centrifugal_stiffening = stiffening;
     for (int modes : {1, 4}) {
       const AssumedModesBeam beam(p, testing::flat_plate(p), modes);
@@ -93,7 +93,7 @@ TEST(Invariants, AssumedModesConserveMomentaAndEnergy) {
 
 // The invariants are a real check: with air, the drag torque removes angular momentum.
 TEST(Invariants, DragRemovesAngularMomentum) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const AssumedModesBeam beam(p, testing::flat_plate(p), 2);
   const Drift drift = drift_over_one_second(beam, 1e-4);
   EXPECT_GT(drift.angular_momentum, 1e-4);

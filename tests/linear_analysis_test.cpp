@@ -37,7 +37,7 @@ const Case kCases[] = {{true, 21}, {true, 41}, {false, 1}, {false, 5}};
 // independent path (the analytic Jacobian and the arrow solve) to the frequencies at speed.
 TEST(RotatingFrequencies, AgreeWithTheStateJacobianOfAnEffectivelyHeldHub) {
   for (const Case& c : kCases) {
-    Parameters p = without_air(Parameters{});
+    Parameters p = without_air(testing::paper_parameters());
     p.hub_mass = 1e12;
     p.hub_inertia = 1e12;
     const auto system = make(p, c.finite_differences, c.size);
@@ -64,7 +64,7 @@ TEST(RotatingFrequencies, AgreeWithTheStateJacobianOfAnEffectivelyHeldHub) {
 
 TEST(RotatingFrequencies, AtRestAreTheFixedHubFrequencies) {
   for (const Case& c : kCases) {
-    const auto system = make(Parameters{}, c.finite_differences, c.size);
+    const auto system = make(testing::paper_parameters(), c.finite_differences, c.size);
     RotatingFrequencies solver(*system);
     const Eigen::VectorXd at_rest = system->natural_frequencies();
     const Eigen::VectorXd computed = solver.frequencies(0.0);
@@ -78,7 +78,7 @@ TEST(RotatingFrequencies, AtRestAreTheFixedHubFrequencies) {
 // ω_k²(Ω, α) − ω_k²(Ω, 0) = −Ω² sin²α for every mode and speed.
 TEST(RotatingFrequencies, SofteningIsMinusOmegaSquaredSinSquaredAlpha) {
   for (const Case& c : kCases) {
-    Parameters pitched;
+    Parameters pitched = testing::paper_parameters();
     pitched.angle_of_attack = 5.0 * std::numbers::pi / 180.0;
     Parameters flat = pitched;
     flat.angle_of_attack = 0.0;
@@ -99,7 +99,7 @@ TEST(RotatingFrequencies, SofteningIsMinusOmegaSquaredSinSquaredAlpha) {
 // Without stiffening ω_k² = ω_k0² − Ω² sin²α: mode k diverges at Ω = ω_k0 / sin α, and meets
 // the line nΩ at Ω = ω_k0 / √(n² + sin²α). The Campbell root finds must land there.
 TEST(Campbell, CrossingsAndDivergenceWithoutStiffeningMatchTheClosedForm) {
-  Parameters p;
+  Parameters p = testing::paper_parameters();
   p.angle_of_attack = 5.0 * std::numbers::pi / 180.0;
   p.centrifugal_stiffening = false;
   for (const Case& c : kCases) {
@@ -123,7 +123,7 @@ TEST(Campbell, CrossingsAndDivergenceWithoutStiffeningMatchTheClosedForm) {
 }
 
 TEST(Campbell, RefusesBadOptions) {
-  const auto system = make(Parameters{}, false, 2);
+  const auto system = make(testing::paper_parameters(), false, 2);
   const auto expect_input_error = [&](CampbellOptions options) {
     EXPECT_THROW(campbell_diagram(*system, options), InputError);
   };
@@ -140,7 +140,7 @@ TEST(Linearization, JacobiansMatchFiniteDifferencesAtTheTrim) {
   for (bool stiffening : {false, true})
     for (const Case& c : kCases) {
       SCOPED_TRACE(std::string("centrifugal stiffening ") + (stiffening ? "on" : "off"));
-      Parameters p;
+      Parameters p = testing::paper_parameters();
       p.centrifugal_stiffening = stiffening;
       const auto plant = make(p, c.finite_differences, c.size);
       const Linearization lin = linearize(*plant, 80.0, nullptr);
@@ -175,7 +175,7 @@ TEST(Linearization, JacobiansMatchFiniteDifferencesAtTheTrim) {
 // zero into a slow real pole, and the closed loop is stable.
 TEST(Linearization, OpenLoopHasThreeNeutralModesAndTheClosedLoopIsStable) {
   for (const Case& c : kCases) {
-    const auto plant = make(Parameters{}, c.finite_differences, c.size);
+    const auto plant = make(testing::paper_parameters(), c.finite_differences, c.size);
     ControlOptions control;
     control.mode = rotorbeam::ControlMode::sdre;
     const Linearization lin = linearize(*plant, 80.0, &control);
@@ -208,7 +208,7 @@ TEST(Linearization, OpenLoopHasThreeNeutralModesAndTheClosedLoopIsStable) {
 }
 
 TEST(Linearization, RefusesANegativeSpeedAndASpeedWithoutTrim) {
-  const auto plant = make(Parameters{}, false, 1);
+  const auto plant = make(testing::paper_parameters(), false, 1);
   EXPECT_THROW(linearize(*plant, -1.0, nullptr), InputError);
   // Without stiffening the first mode diverges at ω₁₀ / sin α ≈ 236 rad/s: no static trim.
   EXPECT_THROW(linearize(*plant, 300.0, nullptr), RunError);

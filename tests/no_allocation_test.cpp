@@ -56,6 +56,7 @@
 #include "rotorbeam/model/hub_beam_system.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
+#include "test_support.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define ROTORBEAM_COUNT_ALLOCATIONS 0
@@ -241,9 +242,9 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
-  Parameters parameters;  // α = 5°, air on (paper Table 1)
+  Parameters parameters = testing::paper_parameters();  // α = 5°, air on (paper Table 1)
   parameters.centrifugal_stiffening = c.stiffening;
-  DiscretizationOptions options;
+  DiscretizationOptions options = testing::paper_discretization();
   options.method = c.method;
   if (c.method == DiscretizationMethod::finite_difference) {
     options.nodes = c.size;

@@ -28,9 +28,10 @@ Eigen::VectorXd integrate(const Dynamics& system, const Eigen::VectorXd& x0, dou
 // The measured order of accuracy of RK4 on the full nonlinear system (air, torque,
 // vibrating beam) is 4: halving the step divides the error by 16.
 TEST(RungeKutta4, MeasuredOrderIsFourOnTheHubBeamSystem) {
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   for (const DiscretizationMethod method : kDiscretizationMethods) {
-    const auto system = make_discretization(p, {.method = method, .nodes = 7, .modes = 3});
+    const auto system = make_discretization(
+        p, testing::paper_discretization({.method = method, .nodes = 7, .modes = 3}));
     Eigen::VectorXd x0 = initial_state(*system, InitialConditions{.angular_velocity = 40.0});
     const double end = 0.02;
     const int base =

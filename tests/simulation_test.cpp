@@ -13,6 +13,7 @@
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -53,13 +54,15 @@ class StopAt final : public Controller {
   std::atomic<bool>* stop_;
 };
 
-std::unique_ptr<HubBeamSystem> beam(const Parameters& p = {}) {
+// The paper's model (no stiffening, the flat plate), FD N = 21.
+std::unique_ptr<HubBeamSystem> beam(const Parameters& p = testing::paper_parameters()) {
   return make_discretization(
-      p, {.method = DiscretizationMethod::finite_difference, .nodes = 21, .modes = 1});
+      p, testing::paper_discretization(
+             {.method = DiscretizationMethod::finite_difference, .nodes = 21, .modes = 1}));
 }
 
 SimulationSummary simulate_into(Rows& rows, Controller& controller, SimulationOptions options = {},
-                                const Parameters& p = {}) {
+                                const Parameters& p = testing::paper_parameters()) {
   const auto system = beam(p);
   options.time.end = 0.05;
   return simulate(*system, controller, initial_state(*system, InitialConditions{}), options, rows);
@@ -88,7 +91,7 @@ TEST(ResolveTiming, RefusesMoreStepsThanTheMaximum) {
   };
   // A very stiff beam: the automatic step follows the stability bound down to ~1e-149 s,
   // which used to overflow std::lround into a single step of 1 s.
-  Parameters stiff;
+  Parameters stiff = testing::paper_parameters();
   stiff.youngs_modulus = 1e300;
   const std::string stiff_message = message(*beam(stiff), TimeOptions{});
   EXPECT_NE(stiff_message.find("time.end = 1 s needs"), std::string::npos) << stiff_message;

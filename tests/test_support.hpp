@@ -21,6 +21,24 @@ inline std::shared_ptr<const AerodynamicModel> flat_plate(const Parameters& p) {
   return std::make_shared<FlatPlateAerodynamics>(p.air_density, p.chord, p.angle_of_attack);
 }
 
+/// The paper's model (preset "paper", beam.centrifugal_stiffening = false): Table 1 without the
+/// centrifugal tension. The structs default to the physical rotor, as a configuration does.
+inline Parameters paper_parameters() {
+  Parameters p;
+  p.centrifugal_stiffening = false;
+  return p;
+}
+
+/// `options` with the paper's flat plate (D15) (preset "paper", aerodynamics.model =
+/// "flat-plate"), and the blade-element options and polar the structs once defaulted to
+/// (uniform inflow, the flat-plate polar), which the flat plate does not use.
+inline DiscretizationOptions paper_discretization(DiscretizationOptions options = {}) {
+  options.aerodynamics = AerodynamicsKind::flat_plate;
+  options.blade_element = BladeElementOptions{};
+  options.polar = nullptr;
+  return options;
+}
+
 inline Parameters without_air(Parameters p) {
   p.air_density = 0.0;
   return p;

@@ -18,6 +18,7 @@
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -34,11 +35,11 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 }
 
 std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
-  DiscretizationOptions options;
+  DiscretizationOptions options = testing::paper_discretization();
   options.method = c.method;
   options.nodes = c.method == DiscretizationMethod::finite_difference ? c.size : 21;
   options.modes = c.method == DiscretizationMethod::assumed_modes ? c.size : 1;
-  return make_discretization(Parameters{}, options);  // α = 5°, air on
+  return make_discretization(testing::paper_parameters(), options);  // α = 5°, air on
 }
 
 /// Spinning at 80 rad/s, deflected and vibrating, climbing: every term of f(x, u) is active.

@@ -1,23 +1,25 @@
 // An SDRE spin-up of the paper's blade to 80 rad/s on one assumed mode, built against the
 // installed rotorbeam package (find_package(rotorbeam)): model, controller, time loop.
+// The paper's model is the preset "paper" (no centrifugal stiffening, the flat plate, SDRE to
+// ω_d = 80 rad/s); a default-constructed RunConfig would be the physical rotor instead.
 #include <cstdio>
 
+#include "rotorbeam/config/config_template.hpp"
 #include "rotorbeam/control/controller_factory.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 int main() {
   using namespace rotorbeam;
-  const Parameters blade;  // the paper's steel strip, α = 5°
-  DiscretizationOptions discretization;
+  const RunConfig paper = paper_preset();
+  const Parameters& blade = paper.parameters;                   // the paper's steel strip, α = 5°
+  DiscretizationOptions discretization = paper.discretization;  // the flat plate
   discretization.method = DiscretizationMethod::assumed_modes;
   discretization.modes = 1;
   const auto plant = make_discretization(blade, discretization);
 
-  ControlOptions control;
-  control.mode = rotorbeam::ControlMode::sdre;
-  control.omega_ref = 80.0;  // [rad/s]
-  const InitialConditions initial;
+  const ControlOptions& control = paper.control;  // SDRE, ω_d = 80 rad/s
+  const InitialConditions& initial = paper.initial;
   const auto controller = make_controller(control, blade, discretization, initial, *plant);
 
   SimulationOptions options;

@@ -77,7 +77,9 @@ class Config:
     """A run configuration: the CLI's TOML keys (README, "Configuration"), validated.
 
     Build one with ``Config()`` (every default: the paper's values, except the model of a new
-    rotor: centrifugal stiffening, blade elements with BEMT inflow), ``Config.from_toml(path)``,
+    rotor: centrifugal stiffening, blade elements with BEMT inflow; the C++ library's structs
+    have the same defaults), ``Config.preset("paper")`` (the paper's model and case, or
+    ``"rotor"``: the presets of ``rotorbeam init --preset``), ``Config.from_toml(path)``,
     ``Config.from_toml_string(text)`` or ``Config.from_dict({"beam": {"alpha_deg": 5}})``;
     change it with ``cfg.set("beam.alpha_deg", 5)`` (the CLI's ``--set``, returning ``cfg``).
     Every change is parsed and validated by the same code as the CLI, and a bad key or value
@@ -107,6 +109,16 @@ class Config:
         self._overrides = overrides
         self._native = native
         return self
+
+    @classmethod
+    def preset(cls, name: str) -> "Config":
+        """The preset ``name`` ("paper": the paper's model, flat plate, no stiffening, SDRE to
+        80 rad/s; "rotor": the physical rotor spun up with a ramp): the defaults with the
+        preset's overrides, as ``rotorbeam init --preset NAME`` writes them. Its overrides
+        are the C++ library's (config_template.cpp), so ``cfg.overrides`` lists them."""
+        if not isinstance(name, str):
+            raise ConfigError(f"preset: the name must be a string, got {name!r}")
+        return cls(b"", source="--set", overrides=_rotorbeam.preset_settings(name))
 
     @classmethod
     def from_toml_string(cls, text: str, name: str = "run", source: str = "<string>") -> "Config":

@@ -2,6 +2,7 @@
 // and messages), held by Python as an opaque object.
 #include "bindings.hpp"
 #include "rotorbeam/config/config.hpp"
+#include "rotorbeam/config/config_template.hpp"
 
 namespace rotorbeam::python {
 
@@ -31,6 +32,18 @@ void bind_config(py::module_& m) {
       },
       py::arg("path"), py::arg("overrides"), "load_run_config: a TOML file with overrides");
   m.def("known_config_keys", &known_config_keys, "Every valid key, section.key");
+  m.def(
+      "preset_settings",
+      [](const std::string& name) { return preset_settings(find_config_preset(name)); },
+      py::arg("name"), "The overrides section.key=value of a preset (config_template.hpp)");
+  m.def(
+      "preset_names",
+      [] {
+        std::vector<std::string> names;
+        for (const ConfigPreset& preset : config_presets()) names.push_back(preset.name);
+        return names;
+      },
+      "The names of the presets");
 }
 
 }  // namespace rotorbeam::python

@@ -15,6 +15,21 @@ def test_version_and_defaults():
     assert d["control"]["mode"] == "open-loop"
 
 
+def test_presets_are_the_init_files_presets(cli, tmp_path):
+    for name in ("paper", "rotor"):
+        cfg = rotorbeam.Config.preset(name)
+        written = tmp_path / f"{name}.toml"
+        run_cli(cli, "init", written, "--preset", name)
+        assert cfg == rotorbeam.Config.from_toml(written), name
+    paper = rotorbeam.Config.preset("paper")
+    assert paper.get("beam.centrifugal_stiffening") is False
+    assert paper.get("aerodynamics.model") == "flat-plate"
+    assert paper.get("control.mode") == "sdre"
+    assert rotorbeam.Config().get("aerodynamics.model") == "blade-element"
+    with pytest.raises(rotorbeam.ConfigError, match='--preset "heli": unknown'):
+        rotorbeam.Config.preset("heli")
+
+
 def test_from_toml_reads_the_file_and_its_name(root):
     cfg = rotorbeam.Config.from_toml(root / "examples" / "assumed_modes.toml")
     assert cfg.name == "assumed_modes"

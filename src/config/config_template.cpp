@@ -45,6 +45,22 @@ const ConfigPreset& find_config_preset(const std::string& name) {
   throw InputError("--preset \"" + name + "\": unknown; allowed: " + names);
 }
 
+std::vector<std::string> preset_settings(const ConfigPreset& preset) {
+  std::vector<std::string> settings;
+  for (const auto& [key, value] : preset.overrides) settings.push_back(key + "=" + value);
+  return settings;
+}
+
+RunConfig preset_run_config(const std::string& name, const std::vector<std::string>& overrides) {
+  std::vector<std::string> settings = preset_settings(find_config_preset(name));
+  settings.insert(settings.end(), overrides.begin(), overrides.end());
+  return parse_run_config("", "preset " + name, settings);
+}
+
+RunConfig paper_preset() { return preset_run_config("paper"); }
+
+RunConfig rotor_preset() { return preset_run_config("rotor"); }
+
 namespace {
 
 std::string allowed_text(const ConfigKey& key) {

@@ -22,32 +22,22 @@ namespace rotorbeam {
 /// file); RunConfig's validation builds DiscretizationOptions::polar from it.
 struct PolarOptions {
   PolarKind kind = PolarKind::linear;
-  double lift_slope = 5.73;      ///< a [1/rad]
-  double zero_lift_angle = 0.0;  ///< α_0 [rad]
-  double drag0 = 0.01;           ///< c_d0 [-]
-  double drag1 = 0.0;            ///< c_d1 [1/rad]
-  double drag2 = 1.0;            ///< c_d2 [1/rad²]
-  std::string file;              ///< polar_file as given
-  std::filesystem::path base;    ///< the configuration file's folder: relative files start here
+  double lift_slope = DefaultLinearPolar::lift_slope;            ///< a [1/rad]
+  double zero_lift_angle = DefaultLinearPolar::zero_lift_angle;  ///< α_0 [rad]
+  double drag0 = DefaultLinearPolar::drag0;                      ///< c_d0 [-]
+  double drag1 = DefaultLinearPolar::drag1;                      ///< c_d1 [1/rad]
+  double drag2 = DefaultLinearPolar::drag2;                      ///< c_d2 [1/rad²]
+  std::string file;                                              ///< polar_file as given
+  std::filesystem::path base;  ///< the configuration file's folder: relative files start here
 };
 
 struct RunConfig {
   std::string name = "run";  ///< the configuration file's stem: default output folder name
-  /// A new model carries the centrifugal tension (docs/model.md §11); the paper's cases set
-  /// beam.centrifugal_stiffening = false.
-  Parameters parameters = [] {
-    Parameters p;
-    p.centrifugal_stiffening = true;
-    return p;
-  }();
-  /// A new model is a rotor engineer's: blade elements with BEMT inflow and Prandtl's tip
-  /// loss (docs/model.md §13); the paper's cases set aerodynamics.model = "flat-plate".
-  DiscretizationOptions discretization = [] {
-    DiscretizationOptions d;
-    d.aerodynamics = AerodynamicsKind::blade_element;
-    d.blade_element.inflow = InflowKind::bem;
-    return d;
-  }();
+  /// The defaults of every option are the key table's: the physical rotor (centrifugal
+  /// stiffening, docs/model.md §11; blade elements with BEMT inflow, Prandtl's tip loss and
+  /// the linear polar, §13). The paper's model is the preset "paper" (paper_preset()).
+  Parameters parameters;
+  DiscretizationOptions discretization;
   PolarOptions polar;  ///< the blade element's polar (aerodynamics.polar …)
   InitialConditions initial;
   ControlOptions control;

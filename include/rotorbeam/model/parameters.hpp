@@ -7,7 +7,7 @@
 namespace rotorbeam {
 
 /// The physical system. Defaults: Table 1 of the paper, and docs/model.md §5 for the hub
-/// (the paper gives no hub mass or inertia).
+/// (the paper gives no hub mass or inertia); the same as the configuration's (key table).
 struct Parameters {
   // Beam: a 25 mm × 3.9 mm steel strip.
   double youngs_modulus = 2.1e11;   ///< E [Pa]
@@ -27,8 +27,9 @@ struct Parameters {
   double gravity = 9.81;       ///< g [m/s^2]
   double air_density = 1.184;  ///< ρ_f [kg/m^3]
 
-  // Physics beyond the paper (docs/model.md §11).
-  bool centrifugal_stiffening = false;  ///< the tension θ̇² N(x) that stiffens the spinning beam
+  // Physics beyond the paper (docs/model.md §11); on by default, as in a configuration
+  // (beam.centrifugal_stiffening); the paper's model (preset "paper") sets it false.
+  bool centrifugal_stiffening = true;  ///< the tension θ̇² N(x) that stiffens the spinning beam
 
   double bending_stiffness() const { return youngs_modulus * area_moment; }  ///< EI [N·m^2]
   double mass_per_length() const { return density * area; }                  ///< ρA [kg/m]
