@@ -73,6 +73,18 @@ def test_python_pd_equals_the_c_pd(am_sdre):
     assert in_python.summary["controller"]["updates"] == in_cpp.summary["controller"]["updates"] == 300
 
 
+def test_the_pd_object_is_the_configured_pd_mode(am_sdre):
+    cfg = am_sdre.copy().update({"control.mode": "pd", "control.pd_kp": 2000.0, "control.pd_kd": 40.0,
+                                 "control.rate_hz": 1000.0})
+    configured = rotorbeam.run(cfg, progress=False)
+    assert configured.summary["controller"]["name"] == "pd"
+    as_object = rotorbeam.run(cfg.copy().set("control.mode", "open-loop"), progress=False,
+                              controller=rotorbeam.PdController(cfg, 2000.0, 40.0, rate_hz=1000))
+    assert_same_rows(as_object, configured)
+    with pytest.raises(rotorbeam.ConfigError, match="control.pd_kp = -1"):
+        rotorbeam.PdController(cfg, -1.0, 40.0)
+
+
 def test_controller_objects_rates_and_scalar_torques(fd_open_loop):
     class Constant:
         rate_hz = 100.0
