@@ -219,7 +219,8 @@ int run_command(const std::string& command, const fs::path& log) {
 // BEMT with tip loss, one blade), recorded in study.json and every summary.json; its report
 // states that model's caveats, not the paper's; scripts/compare_studies.py compares it with the
 // paper's model, and the steady climb rate's sign agrees with the hover speed.
-TEST(PaperStudy, PhysicalModelRunsReportsAndCompares) {
+// Twelve cases on the physical model with its report: the slow tier.
+TEST(PaperStudySlow, PhysicalModelRunsReportsAndCompares) {
   const fs::path root =
       fs::temp_directory_path() / ("rotorbeam_paper_physical_" + std::to_string(::getpid()));
   fs::remove_all(root);

@@ -337,7 +337,8 @@ int undetermined = 0;  // hopeless problems whose closed loop Eigen finds unstab
   return ::testing::AssertionSuccess();
 }
 
-TEST(RiccatiHard, TwoThousandRandomStabilizableProblemsDirectAndWarmNewton) {
+// 2000 problems: the slow tier.
+TEST(RiccatiHardSlow, TwoThousandRandomStabilizableProblemsDirectAndWarmNewton) {
   constexpr int kProblems = 2000;
   int warnings = 0;
   for (int index = 0; index < kProblems; ++index) {

@@ -92,7 +92,8 @@ void expect_tracks_the_reference(const std::vector<std::string>& discretization)
   EXPECT_EQ(statistics.sdre->riccati_solves, summary.controller_updates);
 }
 
-TEST(SdreController, TracksTheReferenceOnFiniteDifferences) {
+// FD N = 21 for 5 s: the slow tier; the assumed-mode case below runs the same checks.
+TEST(SdreControllerSlow, TracksTheReferenceOnFiniteDifferences) {
   expect_tracks_the_reference(
       {"discretization.method=finite-difference", "discretization.nodes=21"});
 }
@@ -205,23 +206,29 @@ TEST(SdreController, AssumedModesControllerStabilizesAFineFiniteDifferencePlant)
 // With [F, T] the hub is held at h(0): the disturbance is then constant after the spin-up,
 // and the integral state drives the speed error down over the last half of a 10 s run to
 // below 0.2 %.
+void expect_holds_the_height_while_tracking(const std::string& method) {
+  ClosedLoop loop = make_loop({"discretization.method=" + method, "control.inputs=force+torque"});
+  Trace trace;
+  const SimulationSummary summary = run(loop, 10.0, trace);
+  ASSERT_TRUE(summary.ok()) << summary.message;
+  EXPECT_LT(std::abs(trace.height.back()), 0.01) << method;
+  EXPECT_LT(error_at(trace, 80.0, 7.5), error_at(trace, 80.0, 5.0)) << method;
+  EXPECT_LT(error_at(trace, 80.0, 10.0), error_at(trace, 80.0, 7.5)) << method;
+  EXPECT_LT(error_at(trace, 80.0, 10.0), 0.002) << method;
+}
+
 TEST(SdreController, ForceAndTorqueHoldTheHeightWhileTrackingTheSpeed) {
-  for (const char* method : {"assumed-modes", "finite-difference"}) {
-    ClosedLoop loop =
-        make_loop({std::string("discretization.method=") + method, "control.inputs=force+torque"});
-    Trace trace;
-    const SimulationSummary summary = run(loop, 10.0, trace);
-    ASSERT_TRUE(summary.ok()) << summary.message;
-    EXPECT_LT(std::abs(trace.height.back()), 0.01) << method;
-    EXPECT_LT(error_at(trace, 80.0, 7.5), error_at(trace, 80.0, 5.0)) << method;
-    EXPECT_LT(error_at(trace, 80.0, 10.0), error_at(trace, 80.0, 7.5)) << method;
-    EXPECT_LT(error_at(trace, 80.0, 10.0), 0.002) << method;
-  }
+  expect_holds_the_height_while_tracking("assumed-modes");
   // Torque alone lets the hub climb: the same case is hundreds of metres up at 10 s.
   ClosedLoop free = make_loop({"discretization.method=assumed-modes"});
   Trace free_trace;
   ASSERT_TRUE(run(free, 10.0, free_trace).ok());
   EXPECT_GT(free_trace.height.back(), 100.0);
+}
+
+// The same on FD N = 21: 10 s at the 0.15 ms step, the slow tier.
+TEST(SdreControllerSlow, ForceAndTorqueHoldTheHeightOnFiniteDifferences) {
+  expect_holds_the_height_while_tracking("finite-difference");
 }
 
 TEST(SdreController, SaysWhyAZeroAngleOfAttackCannotBeControlled) {
