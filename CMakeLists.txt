@@ -137,9 +137,8 @@ add_executable(rotorbeam_cli ${ROTORBEAM_APP_SOURCES})
 set_target_properties(rotorbeam_cli PROPERTIES OUTPUT_NAME rotorbeam)
 target_link_libraries(rotorbeam_cli PRIVATE rotorbeam CLI11::CLI11 fmt::fmt Threads::Threads)
 target_compile_definitions(rotorbeam_cli PRIVATE ROTORBEAM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-install(FILES scripts/paper_report.py scripts/analysis_plots.py scripts/run_plots.py scripts/sweep_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rotorbeam OPTIONAL)
-# The plotting module the scripts share with the Python package, beside them (they load it by path).
-install(FILES python/rotorbeam/plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rotorbeam RENAME rotorbeam_plot.py)
+# Its figures and reports are the Python package's (python/CMakeLists.txt installs the pure-Python
+# package to share/rotorbeam/python for it).
 target_compile_options(rotorbeam_cli PRIVATE -Wall -Wextra -Wpedantic)
 
 if(ROTORBEAM_BUILD_TESTS)

@@ -5,6 +5,34 @@
 # `cmake --install BUILD --component python` puts the package into the interpreter's
 # dist-packages under CMAKE_INSTALL_PREFIX (README, "Python").
 
+# The pure-Python package (python/rotorbeam/, with its subpackages plot/ and report/), linked
+# into the build tree's package whether or not the extension is built: the CLI draws its figures
+# and writes its reports with `python3 -m rotorbeam.plot` / `-m rotorbeam.report`, which need
+# NumPy and matplotlib only (apps/rotorbeam/support.cpp finds build/python/ beside the tool).
+set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/rotorbeam)
+file(GLOB_RECURSE package_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam
+  ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/*.py ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/*.pyi
+  ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/py.typed)
+list(FILTER package_sources EXCLUDE REGEX "__pycache__")
+file(GLOB_RECURSE linked_sources LIST_DIRECTORIES false ${package_dir}/*.py)
+foreach(link ${linked_sources})  # links to moved or deleted files (plot.py became plot/)
+  if(IS_SYMLINK ${link} AND NOT EXISTS ${link})
+    file(REMOVE ${link})
+  endif()
+endforeach()
+foreach(file ${package_sources})
+  get_filename_component(folder ${package_dir}/${file} DIRECTORY)
+  file(MAKE_DIRECTORY ${folder})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/${file} ${package_dir}/${file} SYMBOLIC)
+endforeach()
+# Beside the installed tool (<prefix>/bin/rotorbeam finds <prefix>/share/rotorbeam/python/):
+# the figures and reports of an installed CLI, with or without the extension.
+foreach(file ${package_sources})
+  get_filename_component(folder ${file} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/${file}
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/rotorbeam/python/rotorbeam/${folder})
+endforeach()
+
 # Debian's interpreter (with python3-numpy, -scipy, -matplotlib) unless told otherwise: the
 # first python3 on PATH may be another build without those packages.
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -38,17 +66,8 @@ target_link_libraries(_rotorbeam PRIVATE rotorbeam::rotorbeam fmt::fmt)
 target_include_directories(_rotorbeam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(_rotorbeam PRIVATE ROTORBEAM_VERSION="${PROJECT_VERSION}")
 target_compile_options(_rotorbeam PRIVATE -Wall -Wextra)
-set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/rotorbeam)
 set_target_properties(_rotorbeam PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 
-# The pure-Python modules, linked into the build tree's package.
-file(GLOB package_sources CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam
-  ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/*.py ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/*.pyi
-  ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/py.typed)
-file(MAKE_DIRECTORY ${package_dir})
-foreach(file ${package_sources})
-  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/${file} ${package_dir}/${file} SYMBOLIC)
-endforeach()
 
 # Installed beside the interpreter's other packages: <prefix>/lib/python3.X/dist-packages on
 # Debian (on its sys.path for /usr/local), site-packages elsewhere.
@@ -62,5 +81,8 @@ endif()
 set(ROTORBEAM_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${packages_folder}"
   CACHE STRING "Where the Python package is installed, relative to CMAKE_INSTALL_PREFIX")
 install(TARGETS _rotorbeam LIBRARY DESTINATION ${ROTORBEAM_PYTHON_INSTALL_DIR}/rotorbeam COMPONENT python)
-list(TRANSFORM package_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/)
-install(FILES ${package_sources} DESTINATION ${ROTORBEAM_PYTHON_INSTALL_DIR}/rotorbeam COMPONENT python)
+foreach(file ${package_sources})
+  get_filename_component(folder ${file} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/rotorbeam/${file}
+    DESTINATION ${ROTORBEAM_PYTHON_INSTALL_DIR}/rotorbeam/${folder} COMPONENT python)
+endforeach()

@@ -8,7 +8,7 @@ PAPER_DIR is `rotorbeam paper --out PAPER_DIR` (the paper's model: flat plate, n
 OTHER_DIR is `rotorbeam paper --model stiffened --out OTHER_DIR` (the same with centrifugal
 stiffening, docs/model.md §11; also `--stiffening`) or `rotorbeam paper --model physical --out
 OTHER_DIR` (stiffening and blade elements with BEMT inflow, §13). Both with their report
-(report.md, report_numbers.json by scripts/paper_report.py). CAMPBELL_DIR, if given, holds
+(report.md, report_numbers.json by `python3 -m rotorbeam.report paper`). CAMPBELL_DIR, if given, holds
 `rotorbeam campbell CONFIG --compare-stiffening --out CAMPBELL_DIR` of the paper's beam at
 alpha = 5 deg (campbell.csv, campbell_compare.csv, campbell.json).
 
@@ -35,8 +35,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-import paper_report  # noqa: E402  (one CSV reader for both scripts)
+# The package's pure-Python modules of this checkout (no compiled extension needed).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
+from rotorbeam.report import paper_study  # noqa: E402  (one CSV reader for the report and this)
 
 TITLES = {"stiffened": "Centrifugal stiffening in the paper study",
           "physical": "The physical model in the paper study"}
@@ -82,7 +83,7 @@ def model_of(study):
 
 def read_series(directory, case):
     """t, thetadot, h, hdot of a case's timeseries.csv, or None."""
-    table = paper_report.read_csv(directory / case.get("dir", "cases/" + case["id"]) / "timeseries.csv")
+    table = paper_study.read_csv(directory / case.get("dir", "cases/" + case["id"]) / "timeseries.csv")
     if table is None:
         return None
     header, data = table
@@ -215,7 +216,7 @@ def main(argv):
         print(f"compare_studies: the first study must be the paper's model and the second the stiffened or the "
               f"physical one (got {kind_a!r} and {kind!r})", file=sys.stderr)
         return 2
-    numbers = paper_report.Numbers(f4)  # every number printed (comparison_numbers.json)
+    numbers = paper_study.Numbers(f4)  # every number printed (comparison_numbers.json)
     put = numbers.put
     a, b = cases_by_id(paper), cases_by_id(other)
     shared = [case_id for case_id in a if case_id in b]
@@ -335,7 +336,7 @@ def main(argv):
             lines.append(f"| {key} | {va} | {vb} | {'yes' if va != vb else 'no'} |")
         numbers.values.setdefault("conclusions", {})["changed"] = changed
         numbers.printed.setdefault("conclusions", {})["changed"] = changed
-        lines += ["", "Each verdict is the paper report's own (scripts/paper_report.py), judged on each study's "
+        lines += ["", "Each verdict is the paper report's own (rotorbeam.report.paper), judged on each study's "
                   "numbers. " + (f"Conclusions that change: {', '.join(changed)}." if changed
                                  else "No conclusion changes its verdict.")]
         texts_a, texts_b = conclusion_texts(paper_dir / "report.md"), conclusion_texts(other_dir / "report.md")
@@ -344,7 +345,7 @@ def main(argv):
                 lines += ["", f"**{key}.** Paper's model: {texts_a.get(key, '(not found)')}", "",
                           f"{kind.capitalize()} model: {texts_b.get(key, '(not found)')}"]
     else:
-        lines.append("(report_numbers.json missing in one of the studies: run scripts/paper_report.py on both)")
+        lines.append("(report_numbers.json missing in one of the studies: run `python3 -m rotorbeam.report paper DIR` on both)")
     if len(argv) == 4:
         summary = campbell_figure(pathlib.Path(argv[3]), figures / "campbell_alpha5.png", (50.0, 80.0, 100.0))
         lines += ["", "## Campbell diagram at alpha = 5 deg", "",

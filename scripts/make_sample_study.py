@@ -5,7 +5,7 @@
 
 Writes OUT/study.json and OUT/cases/<id>/{timeseries.csv, beam.csv, summary.json} for the
 24 cases of the study (12 with --no-variants) (alpha {1, 5} deg x omega_ref {50, 80, 100} rad/s x {fd, am,
-fd_integral, am3}), so that scripts/paper_report.py can be developed and tested without
+fd_integral, am3}), so that rotorbeam.report.paper can be developed and tested without
 the C++ side. The numbers are SYNTHETIC: a closed-form speed step, a point-mass climb
 with the flat-plate lift of docs/model.md (D15)–(D16), and a quasi-static cantilever tip deflection plus
 a decaying first-mode oscillation. They have the right orders of magnitude (hover speeds

@@ -11,7 +11,7 @@ build_dir=$(realpath "${BUILD_DIR:-build}")
 # Both suites run; the script fails if either does.
 status=0
 (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 1500) || status=1
-if [[ ! -d $build_dir/python/rotorbeam ]]; then
+if ! compgen -G "$build_dir/python/rotorbeam/_rotorbeam*.so" >/dev/null; then
   echo "test.sh: the Python extension was not built (ROTORBEAM_BUILD_PYTHON=OFF?)" >&2
   exit 1
 fi

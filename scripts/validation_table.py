@@ -19,7 +19,7 @@ Two kinds of MEASURED.csv, told apart by their header:
   at which the run makes the measured thrust, linear between its points) and of the C_P error
   at the measured thrust (C_P of the run interpolated at C_T,measured, which leaves the
   collective's own error out). --plot=FILE.png draws the measured points over the computed C_T(θ) and
-  C_P(θ) (python/rotorbeam/plot.py, draw_hover_validation).
+  C_P(θ) (rotorbeam.plot.draw_hover_validation).
 
 Prints Markdown.
 """
@@ -133,8 +133,14 @@ def collective_range(measured, runs, plot_path=None):
 
 
 def draw(measured, computed, blades, plot_path):
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from analysis_plots import plot, plt  # python/rotorbeam/plot.py, loaded by path
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    # The package's pure-Python modules of this checkout (no compiled extension needed).
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
+    from rotorbeam import plot
 
     points = {f"{n} blades": [(float(r["collective_deg"]), float(r["CT"]), float(r["CP"]))
                               for r in measured if int(r["blades"]) == n] for n in blades}

@@ -1,5 +1,6 @@
 // A run as a user meets it, end to end: --version, init, the progress line on a terminal and
-// not in a pipe, and the figures of finished, diverged and interrupted runs (rotorbeam plot).
+// not in a pipe, and the figures of finished, diverged and interrupted runs (rotorbeam plot,
+// which runs `python3 -m rotorbeam.plot` without a shell, and says why when it cannot).
 
 #include <gtest/gtest.h>
 #include <pty.h>
@@ -8,6 +9,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -188,6 +190,66 @@ TEST_F(CliUsability, PlotRefusesADirectoryWithoutResults) {
   expect_input_error(run({"plot", (dir_ / "empty").string()}), {"no run results"});
   expect_input_error(run({"plot", (dir_ / "missing").string()}), {"not a directory"});
   EXPECT_FALSE(fs::exists(dir_ / "empty" / "figures"));
+}
+
+TEST_F(CliUsability, PlotsIntoAFolderWhoseNameAShellWouldReadAsCode) {
+  // The figures' process gets the folder as one argument (no shell, no quoting).
+  const fs::path odd = dir_ / "it's a \"run\" $(touch pwned) `x` ; y";
+  const CliResult result = run({"run", kExamples + "open_loop.toml", "--set", "time.end=0.05",
+                                "--out", odd.string(), "--plot"});
+  expect_figures(result, odd / "figures");
+  EXPECT_FALSE(fs::exists("pwned")) << "the folder name was run as a command";
+}
+
+// Sets an environment variable of the tool for one scope (the tests of a binary run one by one).
+class ScopedEnvironment {
+ public:
+  ScopedEnvironment(const char* name, const std::string& value) : name_(name) {
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnvironment() { ::unsetenv(name_); }
+  ScopedEnvironment(const ScopedEnvironment&) = delete;
+  ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
+
+ private:
+  const char* name_;
+};
+
+void expect_run_failure(const CliResult& result, const std::vector<std::string>& fragments) {
+  EXPECT_EQ(result.status, 1) << result.error;
+  EXPECT_EQ(result.error.rfind("rotorbeam: run failed: the run figures ", 0), 0u) << result.error;
+  EXPECT_EQ(std::count(result.error.begin(), result.error.end(), '\n'), 1) << result.error;
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(result.error.find(fragment), std::string::npos)
+        << "no \"" << fragment << "\" in: " << result.error;
+  }
+}
+
+TEST_F(CliUsability, FiguresThatCannotBeDrawnSayWhyAndKeepTheResults) {
+  ASSERT_EQ(run_example({"time.end=0.02"}).status, 0);
+  const std::string complete = "the results in " + out().string() + " are complete";
+  {
+    const ScopedEnvironment python("ROTORBEAM_PYTHON", "/nonexistent/python3");
+    expect_run_failure(run({"plot", out().string()}),
+                       {"could not start", "/nonexistent/python3 -m rotorbeam.plot run",
+                        "No such file", complete});
+  }
+  {
+    const ScopedEnvironment python("ROTORBEAM_PYTHON", "false");  // starts, exits with 1
+    expect_run_failure(run({"plot", out().string()}),
+                       {"failed (false -m rotorbeam.plot run ", "exit status 1", complete});
+  }
+  {
+    fs::create_directories(dir_ / "empty");
+    const ScopedEnvironment folder("ROTORBEAM_PYTHON_DIR", (dir_ / "empty").string());
+    const CliResult result = run({"plot", out().string()});
+    EXPECT_EQ(result.status, 1) << result.error;
+    EXPECT_NE(result.error.find("ROTORBEAM_PYTHON_DIR=" + (dir_ / "empty").string() +
+                                " holds no rotorbeam/__init__.py"),
+              std::string::npos)
+        << result.error;
+  }
+  EXPECT_FALSE(fs::exists(out() / "figures" / "overview.png"));
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ void run(const CampbellArguments& arguments) {
                    directory.string());
   }
   if (arguments.plot)
-    run_python_script("analysis_plots.py", {"campbell", directory.string()}, "Campbell figure",
+    run_python_module("rotorbeam.plot", {"campbell", directory.string()}, "Campbell figure",
                       directory);
   std::cout << "rotorbeam campbell: " << diagram.crossings.size() << " crossings with 1P-"
             << options.max_harmonic << "P; files in " << directory.string() << '\n';

@@ -154,8 +154,7 @@ void run(const HoverArguments& arguments) {
                    std::to_string(systems.size()) + " pitches; those are in " + directory.string());
   }
   if (arguments.plot)
-    run_python_script("analysis_plots.py", {"hover", directory.string()}, "hover figure",
-                      directory);
+    run_python_module("rotorbeam.plot", {"hover", directory.string()}, "hover figure", directory);
   std::cout << "rotorbeam hover: " << systems.size() << " pitch"
             << (systems.size() == 1 ? "" : "es") << "; files in " << directory.string() << '\n';
 }

@@ -66,7 +66,7 @@ void run(const LinearizeArguments& arguments) {
   print_modes("open loop (torque held at T*):", lin.open_loop);
   print_modes("closed loop (SDRE gain frozen at trim):", lin.closed_loop);
   if (arguments.plot)
-    run_python_script("analysis_plots.py", {"stability", directory.string()}, "stability figure",
+    run_python_module("rotorbeam.plot", {"stability", directory.string()}, "stability figure",
                       directory);
   std::cout << "rotorbeam linearize: files in " << directory.string() << '\n';
 }

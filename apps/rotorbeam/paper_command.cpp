@@ -1,6 +1,6 @@
 // rotorbeam paper [--out DIR] [--overwrite] [--set ...] [--end T] [--nodes N] [--jobs J]
 // [--model paper|stiffened|physical]: the paper's study (paper §5) in parallel, then figures and
-// report.md by scripts/paper_report.py.
+// report.md by the Python module rotorbeam.report.paper.
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -133,7 +133,8 @@ void run(PaperArguments& arguments) {
       manifest.write(true);
     };
     try {
-      run_python_script("paper_report.py", {directory.string()}, "report script", directory);
+      run_python_module("rotorbeam.report", {"paper", directory.string()}, "paper report",
+                        directory);
     } catch (const RunError&) {
       record_report();
       throw;

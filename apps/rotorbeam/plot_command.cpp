@@ -1,5 +1,5 @@
 // rotorbeam plot RUN_DIR [--out DIR]: the figures a person looks at first, drawn from the
-// files `rotorbeam run` wrote (scripts/run_plots.py, with python/rotorbeam/plot.py).
+// files `rotorbeam run` wrote (`python3 -m rotorbeam.plot run`: python/rotorbeam/plot/).
 
 #include <fstream>
 #include <iostream>
@@ -46,7 +46,7 @@ void plot_run(const std::filesystem::path& run_directory, const std::filesystem:
     throw InputError("--out \"" + out.string() + "\": cannot create the directory (" +
                      error.message() + ")");
   }
-  run_python_script("run_plots.py", {run_directory.string(), out.string()}, "run figures",
+  run_python_module("rotorbeam.plot", {"run", run_directory.string(), out.string()}, "run figures",
                     run_directory);
   std::cout << "rotorbeam plot: figures in " << out.string() << '\n';
 }

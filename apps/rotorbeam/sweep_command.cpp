@@ -2,7 +2,7 @@
 // rotorbeam sweep SPEC.toml [--out DIR] --list | --case ID   (for python/rotorbeam/sweep.py)
 // rotorbeam sweep-report DIR
 // Sweeps and Monte-Carlo studies (study/sweep.hpp), resumable; figures and report.md by
-// scripts/sweep_report.py.
+// `python3 -m rotorbeam.report sweep` (python/rotorbeam/report/sweep.py).
 
 #include <unistd.h>
 
@@ -132,7 +132,7 @@ void run_sweep_command(const SweepArguments& arguments) {
     throw RunError(std::to_string(outcome.distinct - outcome.complete) + " cases are not complete");
   }
   if (arguments.report) {
-    run_python_script("sweep_report.py", {directory.string()}, "sweep report", directory);
+    run_python_module("rotorbeam.report", {"sweep", directory.string()}, "sweep report", directory);
     std::cout << "rotorbeam sweep: report in " << (directory / "report.md").string() << '\n';
   }
 }
@@ -143,7 +143,7 @@ void run_report_command(const std::string& directory) {
     throw InputError("\"" + directory +
                      "\" holds no sweep (no sweep.json); give the --out directory of a sweep");
   }
-  run_python_script("sweep_report.py", {directory}, "sweep report", directory);
+  run_python_module("rotorbeam.report", {"sweep", directory}, "sweep report", directory);
   std::cout << "rotorbeam sweep-report: report in "
             << (std::filesystem::path(directory) / "report.md").string() << '\n';
 }

@@ -1,6 +1,8 @@
-"""Figures (headless matplotlib), the scripts that share them, and examples/python/."""
+"""Figures (headless matplotlib), the CLI's figures drawn with them (python3 -m rotorbeam.plot),
+the figure and report modules without the compiled extension, and examples/python/."""
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -36,7 +38,7 @@ def test_campbell_and_stability_figures(am_sdre, tmp_path):
     assert (tmp_path / "c.png").stat().st_size > 10000 and (tmp_path / "s.png").stat().st_size > 10000
 
 
-def test_the_scripts_still_draw_from_files(cli, root, tmp_path):
+def test_the_cli_draws_its_analysis_figures_with_the_package(cli, root, tmp_path):
     config_file = root / "examples" / "assumed_modes.toml"
     run_cli(cli, "campbell", config_file, "--set", "discretization.modes=3", "--speeds", "0:150:31",
             "--compare-stiffening", "--out", tmp_path / "c")
@@ -69,3 +71,45 @@ def test_example_care_vs_scipy(root):
     out = run_example(root, "care_vs_scipy.py", "--end", "0.05")
     assert "exported 2 problems" in out
     assert out.count("certificate") == 2 + len(list((root / "bench" / "data" / "fd21").glob("*.json")))
+
+
+def _package_without_extension(tmp_path):
+    """A copy of the package under test without the compiled module (and without the tool)."""
+    source = Path(rotorbeam.__file__).parent
+    target = tmp_path / "pure" / "rotorbeam"
+    shutil.copytree(source, target, ignore=shutil.ignore_patterns("_rotorbeam*.so", "_bin", "__pycache__"))
+    return tmp_path / "pure"
+
+
+def test_figure_and_report_modules_work_without_the_extension(tmp_path):
+    folder = _package_without_extension(tmp_path)
+    environment = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg")
+    code = """
+import sys, rotorbeam, rotorbeam.plot, rotorbeam.plot.analysis, rotorbeam.report.paper, rotorbeam.report.sweep
+assert "rotorbeam._rotorbeam" not in sys.modules
+try:
+    rotorbeam.run
+except ImportError as error:
+    print("refused:", error)
+"""
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=environment,
+                               cwd=tmp_path)
+    assert completed.returncode == 0, completed.stderr
+    assert "refused: rotorbeam.run needs the compiled extension rotorbeam._rotorbeam" in completed.stdout
+    for module, usage in (("rotorbeam.plot", "python3 -m rotorbeam.plot run RUN_DIR OUT_DIR"),
+                          ("rotorbeam.report", "python3 -m rotorbeam.report paper DIR | sweep DIR")):
+        completed = subprocess.run([sys.executable, "-m", module, "nonsense"], capture_output=True, text=True,
+                                   env=environment, cwd=tmp_path)
+        assert completed.returncode == 2 and usage in completed.stderr, completed.stderr
+
+
+def test_run_figures_from_files_without_the_extension(am_sdre, tmp_path):
+    # What `rotorbeam plot` runs, on files written by a run of the library.
+    result = rotorbeam.run(am_sdre.copy().set("time.end", 0.1), out=tmp_path / "run", progress=False)
+    assert result.ok
+    environment = dict(os.environ, PYTHONPATH=str(_package_without_extension(tmp_path)))
+    completed = subprocess.run([sys.executable, "-m", "rotorbeam.plot", "run", str(tmp_path / "run"),
+                                str(tmp_path / "figures")], capture_output=True, text=True, env=environment)
+    assert completed.returncode == 0, completed.stderr
+    for name in ("overview.png", "beam.png"):
+        assert (tmp_path / "figures" / name).stat().st_size > 10000

@@ -11,9 +11,10 @@
     rotorbeam.plot.save_run_figures(run, "results/finite_difference/figures")  # `rotorbeam plot`
 
 Each function returns the matplotlib Figure (pass ``ax=``/``axes=`` to draw into your own).
-The styling is that of the paper study's report (scripts/paper_report.py) and of the analysis
-figures (scripts/analysis_plots.py), which draw with this file's functions too: it imports only
-NumPy and matplotlib, so the scripts load it by path without the compiled module.
+The styling is that of the paper study's report (rotorbeam.report.paper) and of the analysis
+figures from files (rotorbeam.plot.analysis), which draw with these functions too. The package
+imports only NumPy and matplotlib, not the compiled module: the CLI draws its figures with
+`python3 -m rotorbeam.plot` (run, campbell, stability, hover; see its __main__).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
-#!/usr/bin/python3
 """Figures and report of the paper study (paper §5) from the output of `rotorbeam paper`.
 
-    /usr/bin/python3 scripts/paper_report.py DIR
+    python3 -m rotorbeam.report paper DIR        (the CLI's `rotorbeam paper` runs this)
+    rotorbeam.report.paper.write_report(DIR)
 
 Reads DIR/study.json and DIR/cases/<id>/{timeseries.csv, beam.csv} and writes
 
@@ -18,7 +18,7 @@ booleans). report_numbers.json holds each printed number twice, as the value and
     cases.<case id>.<metric>                  metrics and wall_time of study.json's cases
     comparisons.<alpha5_omega80_paper>.<key>  study.json's comparisons
     hover_angular_velocity.<alpha>, wall_time.*, settings.*, parameters.<section>.<key>
-    derived.*                                 numbers this script computes (ratios, counts,
+    derived.*                                 numbers this module computes (ratios, counts,
                                               closed-form checks, values read from the series)
     conclusions.{i,ii,iii,iv}                 confirmed / refuted / qualified
 
@@ -26,582 +26,17 @@ Failed cases (status other than "ok") are reported as such; their partial series
 plotted if they exist, and missing ones are named in the figure legends.
 """
 
-import importlib.util
 import json
 import math
 import pathlib
 import statistics
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-
-
-def load_plot_module():
-    """python/rotorbeam/plot.py of this checkout, or the copy installed beside this script: the
-    styling and the beam figure shared with the Python package (NumPy and matplotlib only)."""
-    here = pathlib.Path(__file__).resolve().parent
-    for candidate in (here.parent / "python" / "rotorbeam" / "plot.py", here / "rotorbeam_plot.py"):
-        if candidate.is_file():
-            spec = importlib.util.spec_from_file_location("rotorbeam_plot", candidate)
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    raise ImportError(f"rotorbeam's plot.py not found beside {here} (python/rotorbeam/plot.py or rotorbeam_plot.py)")
-
-
-plot = load_plot_module()
-
-DPI = plot.DPI
-NUMBER_FORMAT = "%.4g"
-DEGREE = math.pi / 180.0
-DEFLECTION_LIMIT = plot.DEFLECTION_LIMIT  # the paper's bound on |v|/L for linear beam theory
-
-FD_COLOUR = plot.FD_COLOUR
-AM_COLOUR = plot.AM_COLOUR
-VARIANT_COLOURS = {"paper": "#4c72b0", "integral": "#55a868", "modes3": "#c44e52"}
-VARIANT_TEXT = {
-    "paper": "paper: FD per-coordinate weights vs AM 1 mode",
-    "integral": "integral: FD integral weights vs AM 1 mode",
-    "modes3": "modes3: FD integral weights vs AM 3 modes",
-}
-SPEED_STYLES = plot.SPEED_STYLES  # continuous / dashed / dash-dot as in the paper
-
-CASE_METRICS = [
-    # (key, column header with unit)
-    ("final_speed", "final_speed [rad/s]"),
-    ("final_speed_error_pct", "final_speed_error_pct [%]"),
-    ("rise_time", "rise_time [s]"),
-    ("settling_time_2pct", "settling_time_2pct [s]"),
-    ("overshoot_pct", "overshoot_pct [%]"),
-    ("peak_torque", "peak_torque [N·m]"),
-    ("final_height", "final_height [m]"),
-    ("final_climb_rate", "final_climb_rate [m/s]"),
-    ("climbs", "climbs"),
-    ("max_tip_over_length", "max_tip_over_length [-]"),
-    ("exceeds_20pct", "exceeds_20pct"),
-]
-COMPARISON_METRICS = [
-    ("tip_rms_diff_rel", "tip_rms_diff_rel [-]"),
-    ("tip_max_diff_rel", "tip_max_diff_rel [-]"),
-    ("final_height_diff", "final_height_diff [m]"),
-    ("am_max_tip_over_fd_max_tip", "am_max_tip_over_fd_max_tip [-]"),
-]
-
-
-# As documented in include/rotorbeam/response_metrics.hpp; study.json's settings.metric_definitions,
-# when present, replaces this table.
-METRIC_DEFINITIONS = {
-    "final_speed": "θ̇ at the end of the run [rad/s]",
-    "final_speed_error_pct": "(θ̇_end − ω_d)/ω_d [%]",
-    "rise_time": "time from 10 % to 90 % of ω_d [s]",
-    "settling_time_2pct": "time from which θ̇ stays within ±2 % of ω_d [s]",
-    "overshoot_pct": "max(0, max θ̇ − ω_d)/ω_d [%]",
-    "peak_torque": "max |T| over the run [N·m]",
-    "final_height, final_climb_rate": "h and ḣ at the end of the run [m, m/s]",
-    "max_tip_over_length": "max |v(L, t)| / L over the run [-]",
-    "tip_rms_diff_rel, tip_max_diff_rel": "RMS and max of v_AM(L, t) − v_FD(L, t) (AM interpolated linearly "
-                                          "onto the FD times) over max |v_FD(L)| [-]",
-    "am_max_tip_over_fd_max_tip": "max |v_AM(L)| / max |v_FD(L)| [-]",
-}
-
-# --------------------------------------------------------------------------------------------
-# Numbers: every number printed goes through Numbers.put, which formats it and records it.
-
-
-def format_number(value):
-    if value is None:
-        return "n/a"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, (int, float)):
-        if isinstance(value, float) and math.isnan(value):
-            return "nan"
-        return NUMBER_FORMAT % value
-    return str(value)
-
-
-class Numbers:
-    """The numbers of the report, as values (for report_numbers.json) and as printed."""
-
-    def __init__(self, format_value=None):
-        self.values = {}
-        self.printed = {}
-        self.format_value = format_value or format_number  # how a value is printed
-
-    def put(self, value, *path):
-        text = self.format_value(value)
-        for store, item in ((self.values, value), (self.printed, text)):
-            node = store
-            for key in path[:-1]:
-                node = node.setdefault(str(key), {})
-            node[str(path[-1])] = item
-        return text
-
-
-def clean_json(value):
-    """NaN and infinities are not JSON: write them as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: clean_json(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [clean_json(v) for v in value]
-    return value
-
-
-# --------------------------------------------------------------------------------------------
-# Input
-
-
-def read_csv(path):
-    """Header and float rows of a CSV file; rows that do not parse (a run cut off mid-line) are
-    dropped. Returns (names, array) or None when the file is missing or has no data row."""
-    try:
-        with open(path, encoding="utf-8") as handle:
-            header = handle.readline().strip().split(",")
-            rows = []
-            for line in handle:
-                fields = line.strip().split(",")
-                if len(fields) != len(header):
-                    continue
-                try:
-                    rows.append([float(f) for f in fields])
-                except ValueError:
-                    continue
-    except OSError:
-        return None
-    if not rows:
-        return None
-    return header, np.array(rows)
-
-
-class CaseData:
-    """A case of study.json with its time series (loaded on first use)."""
-
-    def __init__(self, directory, entry):
-        self.entry = entry
-        self.id = entry["id"]
-        self.alpha = float(entry["alpha_deg"])
-        self.omega = float(entry["omega_ref"])
-        self.method = entry.get("method", "")
-        self.variant = entry.get("variant", "")
-        self.status = entry.get("status", "unknown")
-        self.metrics = entry.get("metrics") or {}
-        self.path = directory / entry.get("dir", "cases/" + self.id)
-        self._series = None
-        self._beam = None
-
-    @property
-    def ok(self):
-        return self.status == "ok"
-
-    @property
-    def is_fd(self):
-        return self.method == "finite-difference"
-
-    def metric(self, key):
-        return self.metrics.get(key)
-
-    def series(self):
-        """dict column -> array from timeseries.csv, or None."""
-        if self._series is None:
-            table = read_csv(self.path / "timeseries.csv")
-            self._series = {} if table is None else {n: table[1][:, i] for i, n in enumerate(table[0])}
-        return self._series or None
-
-    def beam(self):
-        """(t, x, v[t, x]) from beam.csv, or None."""
-        if self._beam is None:
-            table = read_csv(self.path / "beam.csv")
-            if table is None:
-                self._beam = ()
-            else:
-                names, data = table
-                try:
-                    stations = np.array([float(n) for n in names[1:]])
-                except ValueError:
-                    stations = np.arange(len(names) - 1, dtype=float)
-                self._beam = (data[:, 0], stations, data[:, 1:])
-        return self._beam or None
-
-    def label_suffix(self):
-        if self.ok:
-            return ""
-        s = self.series()
-        if s is None:
-            return f" ({self.status}, no data)"
-        return f" ({self.status} at t = {s['t'][-1]:.3g} s)"
-
-
-class Study:
-    def __init__(self, directory):
-        self.directory = directory
-        with open(directory / "study.json", encoding="utf-8") as handle:
-            self.json = json.load(handle)
-        self.settings = self.json.get("settings", {})
-        self.parameters = self.settings.get("parameters", {})
-        self.cases = [CaseData(directory, c) for c in self.json.get("cases", [])]
-        self.by_id = {c.id: c for c in self.cases}
-        self.comparisons = self.json.get("comparisons", [])
-        self.alphas = sorted({c.alpha for c in self.cases})
-        self.omegas = sorted({c.omega for c in self.cases})
-        self.hover = {}
-        for key, value in (self.json.get("hover_angular_velocity") or {}).items():
-            try:
-                self.hover[float(key)] = value
-            except ValueError:
-                pass
-
-    @property
-    def stiffened(self):
-        """Whether the cases ran with centrifugal stiffening (docs/model.md §11)."""
-        return bool(self.param("beam", "centrifugal_stiffening", False))
-
-    @property
-    def blade_element(self):
-        """Whether the cases ran with blade elements (docs/model.md §13) instead of the flat plate."""
-        return self.param("aerodynamics", "model", "flat-plate") == "blade-element"
-
-    @property
-    def model(self):
-        """paper / stiffened / physical: study.json's settings.model, or what its parameters say."""
-        if self.settings.get("model"):
-            return self.settings["model"]
-        if self.blade_element:
-            return "blade-element"
-        return "stiffened" if self.stiffened else "paper"
-
-    def model_text(self):
-        """One sentence on the model, from the parameters actually run."""
-        structure = ("with centrifugal stiffening (docs/model.md §11)" if self.stiffened
-                     else "without centrifugal stiffening (the paper's)")
-        if self.blade_element:
-            aero = self.parameters.get("aerodynamics", {})
-            rotor = self.parameters.get("rotor", {})
-            air = (f"blade elements (docs/model.md §13) with inflow `{aero.get('inflow')}`, "
-                   f"tip loss {'on' if aero.get('tip_loss') else 'off'}, polar `{aero.get('polar')}`, "
-                   f"{rotor.get('blades', 1)} blade(s), twist {rotor.get('twist_deg', 0)}°")
-        else:
-            air = "the paper's flat-plate strip theory (docs/model.md §4)"
-        return f"Model `{self.model}`: the beam {structure}; the air loads from {air}."
-
-    def find(self, alpha, omega, method, variant):
-        for c in self.cases:
-            if c.alpha == alpha and c.omega == omega and c.method == method and c.variant == variant:
-                return c
-        return None
-
-    def comparison(self, alpha, omega, variant):
-        for c in self.comparisons:
-            if float(c["alpha_deg"]) == alpha and float(c["omega_ref"]) == omega and c["variant"] == variant:
-                return c
-        return None
-
-    def speed_style(self, omega):
-        return SPEED_STYLES[self.omegas.index(omega) % len(SPEED_STYLES)]
-
-    def param(self, section, key, default=None):
-        return (self.parameters.get(section) or {}).get(key, default)
-
-
-def g(value):
-    """%g for numbers that only appear in figures (not in the report)."""
-    return "%g" % value
-
-
-def alpha_key(alpha):
-    return g(alpha)
-
-
-def comparison_key(comparison):
-    return f"alpha{g(float(comparison['alpha_deg']))}_omega{g(float(comparison['omega_ref']))}_{comparison['variant']}"
-
-
-# --------------------------------------------------------------------------------------------
-# Figures
-
-
-def finish(fig, path):
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-
-
-def style_legend_handles(study, methods=("fd", "am"), reference=True, alpha=None):
-    """Legend: line style = speed, colour = method; plus the paper cases of `alpha` with no data."""
-    handles = [Line2D([], [], color="black", linestyle=study.speed_style(w), label=f"{g(w)} rad/s")
-               for w in study.omegas]
-    nodes = study.settings.get("nodes", "?")
-    modes = study.settings.get("modes", "?")
-    if "fd" in methods:
-        handles.append(Line2D([], [], color=FD_COLOUR, linewidth=2.2, label=f"finite differences (N = {nodes})"))
-    if "am" in methods:
-        handles.append(Line2D([], [], color=AM_COLOUR, linewidth=2.2, label=f"assumed modes (n = {modes})"))
-    if reference:
-        handles.append(Line2D([], [], color="0.6", linewidth=0.8, label=r"reference $\omega_d$"))
-    if alpha is not None:
-        for omega in study.omegas:
-            for case in paper_pair(study, alpha, omega):
-                if case is None or case.ok:
-                    continue
-                series = case.series()
-                where = "no data" if series is None else f"stopped at t = {series['t'][-1]:.3g} s"
-                handles.append(Line2D([], [], color="crimson", marker="x", linestyle="none",
-                                      label=f"{case.id}: {case.status}, {where}"))
-    return handles
-
-
-def paper_pair(study, alpha, omega):
-    return (study.find(alpha, omega, "finite-difference", "paper"),
-            study.find(alpha, omega, "assumed-modes", "paper"))
-
-
-def zoom_window(study):
-    """A window [0, t] for the spin-up: ten times the longest rise time, within limits."""
-    end = float(study.settings.get("end") or 1.0)
-    rise = [c.metric("rise_time") for c in study.cases if c.metric("rise_time")]
-    window = 10 * max(rise) if rise else 0.1 * end
-    interval = float(study.settings.get("output_interval") or end / 1000)
-    return float("%.2g" % min(max(window, 20 * interval), 0.25 * end))
-
-
-def plot_series(ax, study, alpha, key, transform=None, t_max=None, t_min=None):
-    """Lines of timeseries column `key` for the FD and AM paper cases of one alpha."""
-    shown = []
-    for omega in study.omegas:
-        for case, colour in zip(paper_pair(study, alpha, omega), (FD_COLOUR, AM_COLOUR)):
-            if case is None:
-                continue
-            shown.append(case)
-            s = case.series()
-            if s is None:
-                continue
-            t, y = s["t"], s[key]
-            if transform is not None:
-                y = transform(case, y)
-            keep = np.ones(len(t), dtype=bool)
-            if t_max is not None:
-                keep &= t <= t_max
-            if t_min is not None:
-                keep &= t >= t_min
-            t, y = t[keep], y[keep]
-            ax.plot(t, y, color=colour, linestyle=study.speed_style(omega), linewidth=1.4,
-                    label=case.id + case.label_suffix())
-            if not case.ok and len(t):
-                ax.plot(t[-1], y[-1], marker="x", color="crimson", markersize=8)
-    return shown
-
-
-def reference_lines(ax, study):
-    for omega in study.omegas:
-        ax.axhline(omega, color="0.6", linewidth=0.8, zorder=0)
-
-
-def figure_speed(study, alpha, path):
-    fig = plt.figure(figsize=(11, 8), constrained_layout=True)
-    grid = fig.add_gridspec(2, 2)
-    top = fig.add_subplot(grid[0, :])
-    zoom = fig.add_subplot(grid[1, 0])
-    error = fig.add_subplot(grid[1, 1])
-    plot_series(top, study, alpha, "thetadot")
-    reference_lines(top, study)
-    top.set_title(rf"Angular velocity $\dot\theta$ for $\alpha$ = {g(alpha)}° (paper's Figure "
-                  f"{2 if alpha == study.alphas[0] else 4})")
-    top.set_xlabel("time t [s]")
-    top.set_ylabel(r"$\dot\theta$ [rad/s]")
-    top.legend(handles=style_legend_handles(study, alpha=alpha), loc="lower right", fontsize=9, ncol=2)
-    window = zoom_window(study)
-    plot_series(zoom, study, alpha, "thetadot", t_max=window)
-    reference_lines(zoom, study)
-    zoom.set_title(f"spin-up, first {g(window)} s")
-    zoom.set_xlabel("time t [s]")
-    zoom.set_ylabel(r"$\dot\theta$ [rad/s]")
-    half = 0.5 * float(study.settings.get("end") or 1.0)
-    plot_series(error, study, alpha, "thetadot", transform=lambda c, y: y - c.omega, t_min=half)
-    error.axhline(0.0, color="0.6", linewidth=0.8)
-    error.set_title(r"speed error $\dot\theta - \omega_d$ in the second half of the run")
-    error.set_xlabel("time t [s]")
-    error.set_ylabel(r"$\dot\theta - \omega_d$ [rad/s]")
-    for ax in (top, zoom, error):
-        ax.grid(True, alpha=0.3)
-    finish(fig, path)
-
-
-def figure_height(study, alpha, path):
-    fig, (ax_h, ax_v) = plt.subplots(1, 2, figsize=(12, 5), constrained_layout=True)
-    plot_series(ax_h, study, alpha, "h")
-    plot_series(ax_v, study, alpha, "hdot")
-    hover = study.hover.get(alpha)
-    hover_text = f" (hover speed {hover:.4g} rad/s)" if isinstance(hover, (int, float)) else ""
-    fig.suptitle(rf"Height of the hub for $\alpha$ = {g(alpha)}°{hover_text} (paper's Figure "
-                 f"{3 if alpha == study.alphas[0] else 5})")
-    ax_h.set_ylabel("height h [m]")
-    ax_v.set_ylabel(r"climb rate $\dot h$ [m/s]")
-    for ax in (ax_h, ax_v):
-        ax.axhline(0.0, color="0.6", linewidth=0.8, zorder=0)
-        ax.set_xlabel("time t [s]")
-        ax.grid(True, alpha=0.3)
-    ax_h.legend(handles=style_legend_handles(study, reference=False, alpha=alpha), fontsize=9, loc="best")
-    finish(fig, path)
-
-
-limit_lines = plot.limit_lines  # dotted lines at ±20 % of L where the data come near
-
-
-def figure_tip(study, alpha, path):
-    fig, (ax, ax_d) = plt.subplots(2, 1, figsize=(11, 8), sharex=True, constrained_layout=True,
-                                   gridspec_kw={"height_ratios": [3, 2]})
-    plot_series(ax, study, alpha, "tip_deflection")
-    length = float(study.param("beam", "length", 1.0))
-    tips = [c.series()["tip_deflection"] for w in study.omegas for c in paper_pair(study, alpha, w)
-            if c is not None and c.series() is not None]
-    if tips:
-        limit_lines(ax, min(float(np.min(v)) for v in tips), max(float(np.max(v)) for v in tips),
-                    DEFLECTION_LIMIT * length)
-    ax.axhline(0.0, color="0.6", linewidth=0.8, zorder=0)
-    ax.set_title(rf"Tip deflection v(L, t) for $\alpha$ = {g(alpha)}°, FD against assumed modes (paper's Figure "
-                 f"{7 if alpha == study.alphas[0] else 8})")
-    ax.set_ylabel("tip deflection v(L, t) [m]")
-    ax.legend(handles=style_legend_handles(study, reference=False, alpha=alpha), fontsize=9, loc="best", ncol=2)
-    for omega in study.omegas:
-        fd, am = paper_pair(study, alpha, omega)
-        if fd is None or am is None or fd.series() is None or am.series() is None:
-            continue
-        sf, sa = fd.series(), am.series()
-        t_end = min(sf["t"][-1], sa["t"][-1])
-        keep = sf["t"] <= t_end
-        difference = np.interp(sf["t"][keep], sa["t"], sa["tip_deflection"]) - sf["tip_deflection"][keep]
-        ax_d.plot(sf["t"][keep], difference, color="black", linestyle=study.speed_style(omega), linewidth=1.2,
-                  label=f"{g(omega)} rad/s")
-    ax_d.axhline(0.0, color="0.6", linewidth=0.8, zorder=0)
-    ax_d.set_title(r"difference $v_{AM}(L, t) - v_{FD}(L, t)$")
-    ax_d.set_ylabel("difference [m]")
-    ax_d.set_xlabel("time t [s]")
-    ax_d.legend(fontsize=9, loc="best")
-    for a in (ax, ax_d):
-        a.grid(True, alpha=0.3)
-    finish(fig, path)
-
-
-def figure_beam(study, path):
-    """The whole FD beam over time: colour map of v(x, t) and snapshots v(x)."""
-    alpha, omega = study.alphas[-1], study.omegas[-1]
-    case = study.find(alpha, omega, "finite-difference", "paper")
-    candidates = [case] + [c for c in study.cases if c.is_fd and c.variant == "paper"][::-1]
-    chosen = next((c for c in candidates if c is not None and c.beam() is not None), None)
-    fig, (ax_map, ax_snap) = plt.subplots(1, 2, figsize=(13, 5.2), constrained_layout=True,
-                                          gridspec_kw={"width_ratios": [3, 2]})
-    if chosen is None:
-        ax_map.text(0.5, 0.5, "no finite-difference beam data", ha="center", transform=ax_map.transAxes)
-        finish(fig, path)
-        return None
-    t, x, v = chosen.beam()
-    length = float(study.param("beam", "length", x[-1] if len(x) else 1.0))
-    title = rf"FD beam v(x, t), $\alpha$ = {g(chosen.alpha)}°, $\omega_d$ = {g(chosen.omega)} rad/s"
-    title += chosen.label_suffix() + " (paper's Figure 6)"
-    if chosen is not case:
-        title += f"\nshown instead of {case.id if case else 'the largest α and ω_d'}, which has no beam data"
-    plot.draw_beam(fig, ax_map, ax_snap, t, x, v, length, title)
-    finish(fig, path)
-    return chosen
-
-
-def spin_up_end(study, alpha):
-    """First time after which |T| stays below 5 % of the largest peak, over the paper cases of one α."""
-    end_time = 0.0
-    for omega in study.omegas:
-        for case in paper_pair(study, alpha, omega):
-            s = case.series() if case is not None else None
-            if s is None or not len(s["torque"]):
-                continue
-            magnitude = np.abs(s["torque"])
-            above = np.nonzero(magnitude > 0.05 * magnitude.max())[0]
-            first_drop = np.nonzero(magnitude[above[0]:] < 0.05 * magnitude.max())[0] if len(above) else []
-            if len(first_drop):
-                end_time = max(end_time, float(s["t"][above[0] + first_drop[0]]))
-    return end_time
-
-
-def figure_torque(study, path):
-    """Per α: |T| on a log scale over the whole run, and T on a linear scale after the spin-up."""
-    rows = len(study.alphas)
-    fig, axes = plt.subplots(rows, 2, figsize=(13, 4.4 * rows), constrained_layout=True, squeeze=False)
-    for row, alpha in enumerate(study.alphas):
-        ax_log, ax_after = axes[row]
-        plot_series(ax_log, study, alpha, "torque", transform=lambda c, y: np.abs(y))
-        ax_log.set_yscale("log")
-        low, high = ax_log.get_ylim()
-        ax_log.set_ylim(max(low, 1e-3), high)  # zero crossings would pull the axis down to 1e-5 and below
-        ax_log.set_ylabel("|T| [N·m] (log scale)")
-        ax_log.set_title(rf"$\alpha$ = {g(alpha)}°: magnitude of the hub torque, whole run")
-        after = spin_up_end(study, alpha)
-        plot_series(ax_after, study, alpha, "torque", t_min=after)
-        ax_after.axhline(0.0, color="0.6", linewidth=0.8, zorder=0)
-        ax_after.set_ylabel("hub torque T [N·m]")
-        ax_after.set_title(rf"$\alpha$ = {g(alpha)}°: after the spin-up (t > {after:.3g} s, |T| below 5 % of the peak)")
-        for ax in (ax_log, ax_after):
-            ax.set_xlabel("time t [s]")
-            ax.grid(True, alpha=0.3)
-    for row, alpha in enumerate(study.alphas):
-        handles = style_legend_handles(study, reference=False, alpha=alpha)
-        if row == 0 or len(handles) > len(study.omegas) + 2:
-            axes[row][0].legend(handles=handles, fontsize=8, loc="upper right", framealpha=0.9)
-    limit = study.param("control", "torque_limit", 0) or 0
-    fig.suptitle("Applied hub torque, paper variant" + (f" (limit {g(limit)} N·m)" if limit else " (no torque limit)"))
-    finish(fig, path)
-
-
-def figure_weighting(study, path):
-    present = {c["variant"] for c in study.comparisons}
-    variants = [v for v in ("paper", "integral", "modes3") if v in present] or ["paper"]
-    fig, axes = plt.subplots(1, len(study.alphas), figsize=(6.5 * len(study.alphas), 5.2), sharey=True,
-                             constrained_layout=True, squeeze=False)
-    values = [c.get("tip_rms_diff_rel") for c in study.comparisons if c.get("tip_rms_diff_rel")]
-    use_log = bool(values) and max(values) / max(min(values), 1e-300) > 30
-    width = 0.8 / len(variants)
-    for ax, alpha in zip(axes[0], study.alphas):
-        positions = np.arange(len(study.omegas))
-        for k, variant in enumerate(variants):
-            heights, missing = [], []
-            for i, omega in enumerate(study.omegas):
-                c = study.comparison(alpha, omega, variant)
-                value = c.get("tip_rms_diff_rel") if c else None
-                heights.append(value if value is not None else 0.0)
-                if value is None:
-                    missing.append(i)
-            offset = positions + (k - (len(variants) - 1) / 2) * width
-            bars = ax.bar(offset, heights, width, color=VARIANT_COLOURS.get(variant, "0.5"),
-                          label=VARIANT_TEXT.get(variant, variant))
-            for i, (bar, value) in enumerate(zip(bars, heights)):
-                text = "n/a" if i in missing else f"{value:.3g}"
-                y = bar.get_height() if i not in missing else (min(values) if use_log and values else 0.0)
-                ax.text(bar.get_x() + bar.get_width() / 2, y, text, ha="center", va="bottom", fontsize=8)
-        ax.set_xticks(positions)
-        ax.set_xticklabels([f"{g(w)} rad/s" for w in study.omegas])
-        ax.set_xlabel(r"reference speed $\omega_d$")
-        ax.set_title(rf"$\alpha$ = {g(alpha)}°")
-        ax.grid(True, axis="y", alpha=0.3)
-        if use_log:
-            ax.set_yscale("log")
-    axes[0][0].set_ylabel("RMS of $v_{AM}(L,t) - v_{FD}(L,t)$ / max $|v_{FD}(L)|$ [-]")
-    # Head room above the bars for the legend.
-    if use_log:
-        axes[0][0].set_ylim(min(values) / 3, max(values) * 10)
-    else:
-        axes[0][0].set_ylim(0, 1.45 * max(values or [1.0]))
-    for ax in axes[0]:
-        ax.legend(fontsize=8, loc="upper right")
-    title = ("Where the FD-assumed-modes difference comes from: controller weights (paper vs integral) "
-             "and modal truncation (integral vs modes3)")
-    if variants == ["paper"]:
-        title = "FD-assumed-modes tip difference (the weighting and 3-mode variants were not run)"
-    fig.suptitle(title + (" (log scale)" if use_log else ""), fontsize=10)
-    finish(fig, path)
-
+import matplotlib.pyplot as plt
+
+from .paper_figures import make_figures
+from .paper_study import (CASE_METRICS, COMPARISON_METRICS, DEGREE, METRIC_DEFINITIONS, NUMBER_FORMAT, Numbers,
+                          Study, alpha_key, clean_json, comparison_key, format_number, g)
 
 # --------------------------------------------------------------------------------------------
 # Report
@@ -647,7 +82,7 @@ class Report:
         self.add("# The paper study: flexible blade on a hub, SDRE speed control, FD against assumed modes", "")
         self.add("Reproduction of Figures 2-8 and the four conclusions of the paper "
                  "(its §6) with the model of `docs/model.md`, "
-                 "generated by `scripts/paper_report.py` from `study.json`.", "",
+                 "generated by `python3 -m rotorbeam.report paper` from `study.json`.", "",
                  self.study.model_text(), "")
         if study.json.get("state") == "interrupted":
             stopped = study.json.get("interrupted_cases", [])
@@ -1308,40 +743,19 @@ class Report:
         return "\n".join(self.lines).rstrip() + "\n"
 
 
-def make_figures(study, figures):
-    figures.mkdir(parents=True, exist_ok=True)
-    names = {"speed": [], "height": [], "tip": []}
-    numbering = [(2, 3, 7), (4, 5, 8)]
-    for index, alpha in enumerate(study.alphas):
-        speed_n, height_n, tip_n = numbering[index] if index < len(numbering) else ("", "", "")
-        prefix = lambda n: f"fig{n}_" if n != "" else "fig_"  # noqa: E731
-        speed = f"{prefix(speed_n)}speed_alpha{g(alpha)}.png"
-        height = f"{prefix(height_n)}height_alpha{g(alpha)}.png"
-        tip = f"{prefix(tip_n)}tip_alpha{g(alpha)}.png"
-        figure_speed(study, alpha, figures / speed)
-        figure_height(study, alpha, figures / height)
-        figure_tip(study, alpha, figures / tip)
-        names["speed"].append(speed)
-        names["height"].append(height)
-        names["tip"].append(tip)
-    figure_beam(study, figures / "fig6_beam_fd.png")
-    figure_torque(study, figures / "fig_torque.png")
-    figure_weighting(study, figures / "fig_weighting.png")
-    return names
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    directory = pathlib.Path(argv[1])
+def write_report(directory):
+    """DIR/figures/*.png, DIR/report.md and DIR/report_numbers.json from DIR/study.json; 0, or 1
+    (with a message on stderr) when study.json is missing."""
+    directory = pathlib.Path(directory)
     if not (directory / "study.json").is_file():
-        print(f"paper_report: {directory / 'study.json'} not found; run `rotorbeam paper --out {directory}` first",
-              file=sys.stderr)
+        print(f"rotorbeam.report paper: {directory / 'study.json'} not found; run `rotorbeam paper --out "
+              f"{directory}` first", file=sys.stderr)
         return 1
-    plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10})
-    study = Study(directory)
-    names = make_figures(study, directory / "figures")
+    with plt.rc_context({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10}):
+        study = Study(directory)
+        names = make_figures(study, directory / "figures")
     report = Report(study)
     text = report.build(names)
     (directory / "report.md").write_text(text, encoding="utf-8")
@@ -1349,11 +763,7 @@ def main(argv):
     (directory / "report_numbers.json").write_text(json.dumps(clean_json(numbers), indent=2) + "\n",
                                                    encoding="utf-8")
     failed = [c.id for c in study.cases if not c.ok]
-    print(f"paper_report: wrote {directory / 'report.md'}, {directory / 'report_numbers.json'} and "
+    print(f"rotorbeam.report paper: wrote {directory / 'report.md'}, {directory / 'report_numbers.json'} and "
           f"{len(list((directory / 'figures').glob('*.png')))} figures"
           + (f"; failed cases: {', '.join(failed)}" if failed else ""))
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))

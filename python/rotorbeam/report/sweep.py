@@ -1,5 +1,5 @@
-#!/usr/bin/env python3
-"""Figures and report.md of a sweep: `rotorbeam sweep-report DIR` (or `rotorbeam sweep --report`).
+"""Figures and report.md of a sweep: `rotorbeam sweep-report DIR` (or `rotorbeam sweep --report`),
+which run `python3 -m rotorbeam.report sweep DIR`; from Python, write_report(DIR).
 
 Reads DIR/sweep.json and DIR/results.jsonl (study/sweep.hpp) and writes DIR/figures/*.png and
 DIR/report.md:
@@ -18,13 +18,9 @@ import json
 import math
 import os
 import shlex
-import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 LABELS = {
     "final_speed": ("final speed", "rad/s"),
@@ -282,7 +278,8 @@ def case_figure(sweep, rows, metrics, figures):
     return written
 
 
-def report(directory):
+def write_report(directory):
+    """DIR/figures/*.png and DIR/report.md from DIR/sweep.json and DIR/results.jsonl."""
     sweep, rows = load(directory)
     spec = sweep["spec"]
     settings = spec["report"]
@@ -351,8 +348,3 @@ def report(directory):
     with open(os.path.join(directory, "report.md"), "w", encoding="utf-8") as f:
         f.write("\n".join(lines))
 
-
-if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: sweep_report.py DIR")
-    report(sys.argv[1])

@@ -1,40 +1,19 @@
-#!/usr/bin/env python3
-"""Figures of the linear analyses, from the files the commands write.
+"""Figures of the linear analyses, from the files the commands write (`python3 -m rotorbeam.plot`):
 
-    analysis_plots.py campbell DIR    DIR/campbell.csv, campbell.json (+ campbell_compare.csv)
-                                      -> DIR/campbell.png
-    analysis_plots.py stability DIR   DIR/linearization.json -> DIR/stability.png
-    analysis_plots.py hover DIR       DIR/hover.json -> DIR/hover.png
+    campbell(DIR)     DIR/campbell.csv, campbell.json (+ campbell_compare.csv) -> DIR/campbell.png
+    stability(DIR)    DIR/linearization.json -> DIR/stability.png
+    hover(DIR)        DIR/hover.json -> DIR/hover.png
 
 Hz and rpm on the axes, as rotor engineers read them; the files keep rad/s. The drawing is
-python/rotorbeam/plot.py's (draw_campbell, draw_stability), loaded by path: this script needs
-NumPy and matplotlib, not the compiled Python module.
+rotorbeam.plot's (draw_campbell, draw_stability): NumPy and matplotlib, not the compiled module.
 """
 import csv
-import importlib.util
 import json
-import sys
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def load_plot_module():
-    """python/rotorbeam/plot.py of this checkout, or the copy installed beside this script."""
-    here = Path(__file__).resolve().parent
-    for candidate in (here.parent / "python" / "rotorbeam" / "plot.py", here / "rotorbeam_plot.py"):
-        if candidate.is_file():
-            spec = importlib.util.spec_from_file_location("rotorbeam_plot", candidate)
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    raise ImportError(f"rotorbeam's plot.py not found beside {here} (python/rotorbeam/plot.py or rotorbeam_plot.py)")
-
-
-plot = load_plot_module()
+from . import draw_campbell, draw_stability
 
 
 def read_campbell_csv(path):
@@ -52,21 +31,23 @@ def campbell(directory):
     speeds, freqs = read_campbell_csv(directory / "campbell.csv")
     compare = directory / "campbell_compare.csv"
     fig, ax = plt.subplots(figsize=(8, 5.5))
-    plot.draw_campbell(ax, speeds, freqs, summary["crossings"], summary.get("divergences", []),
-                       summary.get("centrifugal_stiffening", False), summary.get("method", ""),
-                       read_campbell_csv(compare) if compare.exists() else None)
+    draw_campbell(ax, speeds, freqs, summary["crossings"], summary.get("divergences", []),
+                  summary.get("centrifugal_stiffening", False), summary.get("method", ""),
+                  read_campbell_csv(compare) if compare.exists() else None)
     fig.tight_layout()
     fig.savefig(directory / "campbell.png", dpi=130)
+    plt.close(fig)
 
 
 def stability(directory):
     directory = Path(directory)
     lin = json.loads((directory / "linearization.json").read_text())
     fig, ax = plt.subplots(figsize=(8, 5))
-    plot.draw_stability(ax, lin["speed_rad_s"], lin.get("open_loop", []), lin.get("closed_loop", []),
-                        lin.get("method", ""))
+    draw_stability(ax, lin["speed_rad_s"], lin.get("open_loop", []), lin.get("closed_loop", []),
+                   lin.get("method", ""))
     fig.tight_layout()
     fig.savefig(directory / "stability.png", dpi=130)
+    plt.close(fig)
 
 
 def hover(directory):
@@ -106,15 +87,4 @@ def hover(directory):
                  f"V_c = {summary.get('climb_speed', 0):g} m/s)", fontsize=11)
     fig.tight_layout()
     fig.savefig(directory / "hover.png", dpi=130)
-
-
-def main(argv):
-    if len(argv) != 3 or argv[1] not in ("campbell", "stability", "hover"):
-        print(__doc__, file=sys.stderr)
-        return 2
-    {"campbell": campbell, "stability": stability, "hover": hover}[argv[1]](argv[2])
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    plt.close(fig)
