@@ -17,6 +17,8 @@ packages=(
   python3-pytest python3-scipy               # its tests (python/tests), SciPy for the CARE comparison
   python3-distributed python3-psutil             # sweeps on a Dask cluster (python/rotorbeam/sweep.py)
   valgrind                                       # scripts/memcheck.sh
+  python3-venv python3-pip                       # `pip install .` into a venv (scripts/check_pip_install.sh)
+  ccache                                         # the build scripts and pip's build use it when present
   "$@"
 )
 

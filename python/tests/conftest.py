@@ -1,7 +1,12 @@
-"""Shared set-up of the Python tests: the package from the build tree, the built CLI, headless
-matplotlib, and small configurations that run in a fraction of a second."""
+"""Shared set-up of the Python tests: the package from the build tree (or an installed one), the
+built CLI, headless matplotlib, and small configurations that run in a fraction of a second.
+
+ROTORBEAM_TEST_INSTALLED=1 tests the package that `import rotorbeam` finds as installed (pip
+install ., scripts/check_pip_install.sh) instead of build/python, and the `rotorbeam` command
+beside the interpreter (the wheel's entry point) or on PATH instead of build/rotorbeam."""
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -10,13 +15,23 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("ROTORBEAM_BUILD_DIR", ROOT / "build"))
+INSTALLED = os.environ.get("ROTORBEAM_TEST_INSTALLED") == "1"
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 # The build tree's package (build/python/rotorbeam) unless PYTHONPATH already names one.
-if (BUILD / "python" / "rotorbeam").is_dir() and not os.environ.get("PYTHONPATH"):
+if not INSTALLED and (BUILD / "python" / "rotorbeam").is_dir() and not os.environ.get("PYTHONPATH"):
     sys.path.insert(0, str(BUILD / "python"))
 
 import rotorbeam  # noqa: E402
+
+if INSTALLED and Path(rotorbeam.__file__).resolve().is_relative_to(ROOT):
+    raise RuntimeError(f"ROTORBEAM_TEST_INSTALLED=1 but rotorbeam is imported from the source tree "
+                       f"({rotorbeam.__file__}): run pytest from outside it")
+
+
+def _installed_cli():
+    beside = Path(sys.executable).parent / "rotorbeam"
+    return beside if beside.is_file() else Path(shutil.which("rotorbeam") or "rotorbeam")
 
 
 @pytest.fixture(scope="session")
@@ -26,8 +41,9 @@ def root():
 
 @pytest.fixture(scope="session")
 def cli():
-    """The built command-line tool (ROTORBEAM_CLI, or build/rotorbeam)."""
-    path = Path(os.environ.get("ROTORBEAM_CLI", BUILD / "rotorbeam"))
+    """The command-line tool: ROTORBEAM_CLI, else build/rotorbeam (the installed `rotorbeam`
+    command with ROTORBEAM_TEST_INSTALLED=1)."""
+    path = Path(os.environ.get("ROTORBEAM_CLI") or (_installed_cli() if INSTALLED else BUILD / "rotorbeam"))
     if not path.is_file():
         pytest.fail(f"the rotorbeam CLI is not built at {path} (scripts/build.sh, or set ROTORBEAM_CLI)")
     return path
