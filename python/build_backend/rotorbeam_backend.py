@@ -99,7 +99,9 @@ def _cmake_build():
         configure.append("-DCMAKE_CXX_COMPILER_LAUNCHER=ccache")
     _run(configure)
     jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or str(os.cpu_count() or 1)
-    _run([cmake, "--build", build, "--parallel", jobs, "--target", "_rotorbeam", "rotorbeam_cli"])
+    # The default target: with tests and benchmarks off it is the libraries, the tool and the
+    # extension (one make run, so both final targets compile in parallel).
+    _run([cmake, "--build", build, "--parallel", jobs])
     return build
 
 
