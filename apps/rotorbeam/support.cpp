@@ -42,13 +42,15 @@ std::string python_interpreter() {
 /// The environment of this process with `package_dir` first on PYTHONPATH and, unless set,
 /// MPLBACKEND=Agg (figures go to files; no window whatever $DISPLAY says).
 std::vector<std::string> child_environment(const std::filesystem::path& package_dir) {
+  const std::string path_prefix = "PYTHONPATH=";
   std::vector<std::string> environment;
-  std::string python_path = "PYTHONPATH=" + package_dir.string();
+  std::string python_path = path_prefix + package_dir.string();
   bool backend_set = false;
   for (char** entry = environ; *entry != nullptr; ++entry) {
     const std::string variable = *entry;
-    if (variable.rfind("PYTHONPATH=", 0) == 0) {
-      if (variable.size() > std::strlen("PYTHONPATH=")) python_path += ":" + variable.substr(11);
+    if (variable.rfind(path_prefix, 0) == 0) {  // the user's path stays, after the package's
+      if (variable.size() > path_prefix.size())
+        python_path += ":" + variable.substr(path_prefix.size());
       continue;
     }
     backend_set = backend_set || variable.rfind("MPLBACKEND=", 0) == 0;
