@@ -1,8 +1,6 @@
 #!/usr/bin/env bash
-# Configures and builds rotorbeam in Release into build/ (or $BUILD_DIR); extra arguments go to
-# the configure step. Compiles through ccache when it is installed (scripts/install-dependencies.sh
-# installs it): a second build of the same sources (pip install ., another build folder) then
-# takes the objects from the cache.
+# Configures and builds rotorbeam in Release into build/ (or $BUILD_DIR), through ccache when it
+# is on PATH (extra arguments go to cmake and may override it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}

@@ -31,7 +31,7 @@ status=0
 start=$SECONDS
 (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" "${ctest_tiers[@]}") || status=1
 echo "test.sh: ctest ($tiers) $((SECONDS - start)) s"
-if [[ ! -d $build_dir/python/rotorbeam ]]; then
+if ! compgen -G "$build_dir/python/rotorbeam/_rotorbeam*.so" >/dev/null; then
   echo "test.sh: the Python extension was not built (ROTORBEAM_BUILD_PYTHON=OFF?)" >&2
   exit 1
 fi

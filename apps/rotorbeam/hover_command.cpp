@@ -125,10 +125,10 @@ void run(const HoverArguments& arguments) {
                    std::to_string(sweep.size()) + " pitches; those are in " + directory.string());
   }
   if (arguments.plot)
-    run_python_script("analysis_plots.py", {"hover", directory.string()}, "hover figure",
-                      directory);
+    run_python_module("rotorbeam.plot", {"hover", directory.string()}, "hover figure", directory);
   std::cout << "rotorbeam hover: " << sweep.size() << " pitch" << (sweep.size() == 1 ? "" : "es")
-            << "; files in " << directory.string() << '\n';
+            << "; files in " << directory.string() << '
+';
 }
 
 }  // namespace
