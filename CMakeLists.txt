@@ -37,7 +37,8 @@ find_library(LAPACKE_LIBRARY NAMES lapacke REQUIRED)
 find_package(fmt REQUIRED)
 
 # --- Modules: one static library per folder of src/ and include/rotorbeam/ -----------------
-# Dependencies point one way: study → config, io → simulation, analysis → control → model, care.
+# Dependencies point one way: study → config, io → simulation, analysis → control → model → aero,
+# care.
 # Every module sees the public headers (include/) and the private helpers of src/common/
 # (number formatting, range checks), which use {fmt}.
 function(rotorbeam_module name folder)
@@ -62,15 +63,22 @@ rotorbeam_module(care care)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
 target_link_libraries(rotorbeam_care PUBLIC Eigen3::Eigen PRIVATE ${SLICOT_LIBRARY} ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 
-# model: parameters, air loads, quadrature, mode shapes, the Dynamics interface, the hub–beam
-# equations and both discretizations. Eigen, and LAPACK's dgeev for the beam's eigenvalues
+# aero: the rotor's air loads: polars, the flat plate, blade elements with no, uniform
+# (momentum) or BEMT inflow, their root finding and vectorized paths. Eigen only; reads and
+# writes no files. The beam (model) sees it through rotorbeam/aero/aerodynamic_model.hpp and
+# builds it through aerodynamics_factory.hpp (scripts/check_layout.sh).
+rotorbeam_module(aero aero)
+target_link_libraries(rotorbeam_aero PUBLIC Eigen3::Eigen PRIVATE fmt::fmt m)
+# The loops over the load grid's stations call libmvec's vector elementary functions
+# (src/aero/vector_math.hpp): OpenMP's simd directives without its runtime, and no errno.
+set_source_files_properties(src/aero/blade_element_grid.cpp src/aero/bemt_batch.cpp
+  PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")
+
+# model: parameters, quadrature, mode shapes, the Dynamics interface, the hub–beam equations
+# and both discretizations. Eigen, and LAPACK's dgeev for the beam's eigenvalues
 # (src/model/beam_eigenvalues.hpp); reads and writes no files.
 rotorbeam_module(model model)
-target_link_libraries(rotorbeam_model PUBLIC Eigen3::Eigen PRIVATE fmt::fmt m ${LAPACKE_LIBRARY} LAPACK::LAPACK)
-# The loops over the load grid's stations call libmvec's vector elementary functions
-# (src/model/vector_math.hpp): OpenMP's simd directives without its runtime, and no errno.
-set_source_files_properties(src/model/blade_element_grid.cpp src/model/bemt_batch.cpp
-  PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno;-fno-trapping-math")
+target_link_libraries(rotorbeam_model PUBLIC rotorbeam_aero Eigen3::Eigen PRIVATE fmt::fmt m ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 
 # control: the controller interface, SDRE options and controller, the factory.
 rotorbeam_module(control control)

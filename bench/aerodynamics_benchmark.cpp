@@ -14,7 +14,7 @@
 #include <memory>
 #include <numbers>
 
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/model/discretization.hpp"
 
 namespace {

@@ -15,7 +15,7 @@
 
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/polar_csv.hpp"
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/analysis/rotating_frequencies.hpp"
 #include "rotorbeam/config/config.hpp"
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/study/run.hpp"

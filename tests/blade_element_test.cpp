@@ -3,7 +3,7 @@
 // implicit derivative against finite differences, the warm start that leaves no trace, the
 // quadrature's order, climb, and the hover analysis against momentum theory.
 
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/discretization.hpp"
-#include "rotorbeam/model/momentum_inflow.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam {

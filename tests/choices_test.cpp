@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "rotorbeam/control/control_options.hpp"
-#include "rotorbeam/model/aerodynamics.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/simulation/rk4.hpp"

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 
 namespace rotorbeam {
 namespace {

@@ -16,9 +16,9 @@
 
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/polar_csv.hpp"
-#include "rotorbeam/model/bemt.hpp"
-#include "rotorbeam/model/momentum_inflow.hpp"
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/bemt.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
 namespace {

@@ -6,7 +6,7 @@
 #include "common/format.hpp"
 #include "rotorbeam/analysis/rotating_frequencies.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/root_finding.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 

@@ -5,9 +5,9 @@
 #include <numbers>
 
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/blade_element.hpp"
-#include "rotorbeam/model/momentum_inflow.hpp"
-#include "rotorbeam/model/root_finding.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 

@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
 

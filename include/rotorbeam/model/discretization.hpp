@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "rotorbeam/model/aerodynamics.hpp"
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
 

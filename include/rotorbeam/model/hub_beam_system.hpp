@@ -20,7 +20,7 @@
 #include <mutex>
 #include <utility>
 
-#include "rotorbeam/model/aerodynamics.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 
 namespace rotorbeam {

@@ -1,4 +1,4 @@
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -34,8 +34,8 @@
 
 #include <limits>
 
-#include "rotorbeam/model/inflow_start.hpp"
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/inflow_start.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
 

@@ -12,10 +12,10 @@
 #include <limits>
 #include <numbers>
 
-#include "model/bemt_acceptance.hpp"
-#include "model/station_batch.hpp"
-#include "model/vector_math.hpp"
-#include "model/vortex_ring_fit.hpp"
+#include "aero/bemt_acceptance.hpp"
+#include "aero/station_batch.hpp"
+#include "aero/vector_math.hpp"
+#include "aero/vortex_ring_fit.hpp"
 
 namespace rotorbeam::station_batch {
 namespace {

@@ -1,10 +1,10 @@
-#include "rotorbeam/model/aerodynamics.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/model/parameters.hpp"
 
 namespace rotorbeam {

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/aerodynamics.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
 
 namespace rotorbeam::blade_element_detail {
 

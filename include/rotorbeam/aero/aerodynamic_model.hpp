@@ -10,7 +10,7 @@
 #include <span>
 #include <string>
 
-#include "rotorbeam/model/inflow_start.hpp"
+#include "rotorbeam/aero/inflow_start.hpp"
 
 namespace rotorbeam {
 

@@ -1,4 +1,4 @@
-#include "rotorbeam/model/momentum_inflow.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <limits>
 #include <string>
 
-#include "model/vortex_ring_fit.hpp"
+#include "aero/vortex_ring_fit.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/root_finding.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 namespace {

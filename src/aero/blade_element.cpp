@@ -1,4 +1,4 @@
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +7,12 @@
 #include <string>
 
 #include "common/format.hpp"
-#include "model/bemt_acceptance.hpp"
-#include "model/blade_element_detail.hpp"
+#include "aero/bemt_acceptance.hpp"
+#include "aero/blade_element_detail.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/bemt.hpp"
-#include "rotorbeam/model/momentum_inflow.hpp"
-#include "rotorbeam/model/root_finding.hpp"
+#include "rotorbeam/aero/bemt.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "rotorbeam/model/bemt.hpp"
-#include "rotorbeam/model/inflow_start.hpp"
+#include "rotorbeam/aero/bemt.hpp"
+#include "rotorbeam/aero/inflow_start.hpp"
 
 namespace rotorbeam::station_batch {
 

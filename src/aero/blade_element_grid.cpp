@@ -11,11 +11,11 @@
 #include <cstdint>
 #include <limits>
 
-#include "model/blade_element_detail.hpp"
-#include "model/station_batch.hpp"
-#include "model/vector_math.hpp"
+#include "aero/blade_element_detail.hpp"
+#include "aero/station_batch.hpp"
+#include "aero/vector_math.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/blade_element.hpp"
 
 namespace rotorbeam {
 namespace {

@@ -9,9 +9,9 @@
 #include <memory>
 #include <span>
 
-#include "rotorbeam/model/aerodynamics.hpp"
-#include "rotorbeam/model/bemt.hpp"
-#include "rotorbeam/model/polar.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/bemt.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
 

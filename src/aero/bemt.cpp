@@ -1,4 +1,4 @@
-#include "rotorbeam/model/bemt.hpp"
+#include "rotorbeam/aero/bemt.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <numbers>
 #include <string>
 
-#include "model/bemt_acceptance.hpp"
+#include "aero/bemt_acceptance.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/momentum_inflow.hpp"
-#include "rotorbeam/model/root_finding.hpp"
+#include "rotorbeam/aero/momentum_inflow.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 namespace {
