@@ -14,7 +14,8 @@
 #include <memory>
 #include <numbers>
 
-#include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/model/discretization.hpp"
 
 namespace {

@@ -15,7 +15,7 @@ set(ROTORBEAM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-saniti
                          -fno-omit-frame-pointer -g)
 
 set(rotorbeam_model_sources)
-foreach(module rotorbeam_model rotorbeam_control rotorbeam_simulation rotorbeam_config)
+foreach(module rotorbeam_aero rotorbeam_model rotorbeam_control rotorbeam_simulation rotorbeam_config)
   get_target_property(module_sources ${module} SOURCES)
   list(APPEND rotorbeam_model_sources ${module_sources})
 endforeach()
@@ -37,11 +37,14 @@ target_link_options(config_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(config_fuzzer PRIVATE rotorbeam_fuzz_model)
 
 # The polar CSV parser's fuzzer (polar_csv_fuzzer.cpp): only the polar sources, instrumented.
-add_executable(polar_csv_fuzzer polar_csv_fuzzer.cpp ${PROJECT_SOURCE_DIR}/src/model/polar.cpp
+add_executable(polar_csv_fuzzer polar_csv_fuzzer.cpp ${PROJECT_SOURCE_DIR}/src/aero/polar.cpp
   ${PROJECT_SOURCE_DIR}/src/io/polar_csv.cpp)
-target_include_directories(polar_csv_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(polar_csv_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(polar_csv_fuzzer PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
 target_link_options(polar_csv_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+# polar.cpp's messages format numbers with {fmt} (src/common/format.hpp).
+target_link_libraries(polar_csv_fuzzer PRIVATE fmt::fmt)
 
 # The sweep specification's fuzzer (sweep_spec_fuzzer.cpp): the spec parser and the expansion
 # of small sweeps, on the same instrumented configuration sources.

@@ -13,9 +13,9 @@
 #include <cstdint>
 #include <string_view>
 
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/polar_csv.hpp"
-#include "rotorbeam/aero/polar.hpp"
 
 namespace {
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The module rules that a reader relies on, checked (a ctest test and a CI step):
-#  - headers of the physics and solver modules (model, control, simulation, care) include no
-#    file-format or file-system library: nlohmann, toml++, <fstream>, <filesystem>;
+#  - headers of the physics and solver modules (aero, model, control, simulation, care) include
+#    no file-format or file-system library: nlohmann, toml++, <fstream>, <filesystem>;
+#  - the beam sees the air loads through one narrow interface: model/ includes from aero/ only
+#    aerodynamic_model.hpp (speeds in, loads and partials out) and aerodynamics_factory.hpp
+#    (the choice at construction), and aero/ includes nothing of model/;
 #  - no file under src/ is longer than 650 lines (a file per idea);
 #  - code cites docs/model.md, never a file outside the repository, and holds no machine path;
 #  - every module folder of include/rotorbeam/ is named in the README's "What is where".
@@ -10,11 +13,20 @@ cd "$(dirname "$0")/.."
 failures=0
 fail() { echo "check_layout: $*"; failures=$((failures + 1)); }
 
-for module in model control simulation care; do
+for module in aero model control simulation care; do
   while IFS= read -r hit; do
     fail "physics header includes I/O: $hit"
   done < <(grep -nE '#include *[<"](nlohmann/|toml\+\+/|fstream>|filesystem>)' include/rotorbeam/$module/*.hpp 2>/dev/null)
 done
+
+aero_interface='rotorbeam/aero/(aerodynamic_model|aerodynamics_factory)\.hpp"'
+while IFS= read -r hit; do
+  fail "model/ includes more of aero/ than its interface: $hit"
+done < <(git ls-files include/rotorbeam/model src/model | xargs grep -nE '#include *"(rotorbeam/)?aero/' |
+         grep -vE "#include *\"$aero_interface")
+while IFS= read -r hit; do
+  fail "aero/ includes model/: $hit"
+done < <(git ls-files include/rotorbeam/aero src/aero | xargs grep -nE '#include *"(rotorbeam/)?model/')
 
 while IFS= read -r file; do
   lines=$(wc -l < "$file")

@@ -11,10 +11,10 @@
 #include <memory>
 #include <numbers>
 
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/analysis/rotating_frequencies.hpp"
 #include "rotorbeam/config/config.hpp"
-#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/study/run.hpp"
@@ -32,8 +32,8 @@ std::shared_ptr<const AerodynamicModel> blade_elements(const Parameters& p, int 
   BladeElementOptions options;
   options.num_blades = blades;
   options.inflow = inflow;
-  return std::make_shared<BladeElementAerodynamics>(p.air_density, p.chord, p.angle_of_attack,
-                                                    p.hub_radius, p.length, nullptr, options);
+  return make_blade_element(p.air_density, p.chord, p.angle_of_attack, p.hub_radius, p.length,
+                            nullptr, options);
 }
 
 // One blade's constants from the public interface (D22): m_c = ∫ρA φ dx, s_c = ∫ρA (r+x) φ dx,

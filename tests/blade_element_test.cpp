@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/discretization.hpp"
-#include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam {
@@ -147,9 +147,10 @@ TEST(BladeElement, UniformInflowIsIndependentOfTheWarmStartAndBalancesMomentum) 
   BladeElementOptions options;
   options.num_blades = 2;
   options.inflow = InflowKind::uniform;
-  const BladeElementAerodynamics model(p.air_density, p.chord, 8.0 * kDegree, p.hub_radius,
-                                       p.length, std::make_shared<LinearPolar>(5.73, 0.0, 0.01),
-                                       options);
+  const auto blade =
+      make_blade_element(p.air_density, p.chord, 8.0 * kDegree, p.hub_radius, p.length,
+                         std::make_shared<LinearPolar>(5.73, 0.0, 0.01), options);
+  const BladeElementAerodynamics& model = *blade;
   const int size = 41;
   Eigen::VectorXd x(size), w(size), ut(size), up(size);
   for (int g = 0; g < size; ++g) {
@@ -364,14 +365,14 @@ TEST(BladeElement, HoverPointObeysMomentumTheoryAndTheSteadyClimbCarriesTheWeigh
   EXPECT_NEAR(at_climb.thrust, p.total_mass() * p.gravity, 1e-8 * at_climb.thrust);
 }
 
-BladeElementAerodynamics make_element(double air_density, int blades, double twist,
-                                      InflowKind inflow) {
+std::unique_ptr<BladeElementAerodynamics> make_element(double air_density, int blades, double twist,
+                                                       InflowKind inflow) {
   BladeElementOptions options;
   options.num_blades = blades;
   options.twist = twist;
   options.inflow = inflow;
-  return BladeElementAerodynamics(air_density, 0.025, 0.1, 0.1, 1.0,
-                                  std::make_shared<FlatPlatePolar>(), options);
+  return make_blade_element(air_density, 0.025, 0.1, 0.1, 1.0, std::make_shared<FlatPlatePolar>(),
+                            options);
 }
 
 TEST(BladeElement, RefusesBadInput) {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "rotorbeam/control/control_options.hpp"
 #include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/control/control_options.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/simulation/rk4.hpp"

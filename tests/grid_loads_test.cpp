@@ -1,5 +1,5 @@
 // The blade element's loads on the whole load grid at once (BladeElementAerodynamics::
-// grid_loads, vectorized over chunks of stations: blade_element_grid.cpp, bemt_batch.cpp)
+// loads_on_grid, vectorized over chunks of stations: blade_element_grid.cpp, bemt_batch.cpp)
 // against the same loads one station at a time (station_loads), which the rest of the suite
 // checks against closed forms and momentum theory. They must agree to the BEMT tolerance
 // along a trajectory of warm-started evaluations, for every grid size (full chunks, a
@@ -13,12 +13,15 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "rotorbeam/errors.hpp"
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/aero/flat_plate.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -41,15 +44,15 @@ std::string describe(const Case& c) {
          (c.tip_loss ? "on" : "off") + ", " + std::to_string(c.stations) + " stations";
 }
 
-BladeElementAerodynamics make_model(const Case& c) {
+std::unique_ptr<BladeElementAerodynamics> make_model(const Case& c) {
   BladeElementOptions o;
   o.inflow = c.inflow;
   o.num_blades = c.blades;
   o.twist = c.twist;
   o.tip_loss = c.tip_loss;
-  return BladeElementAerodynamics(
-      1.2, 0.025, 8.0 * kDegree, kHubRadius, kLength,
-      std::make_shared<LinearPolar>(5.73, -1.0 * kDegree, 0.01, 0.002, 1.0), o);
+  return make_blade_element(1.2, 0.025, 8.0 * kDegree, kHubRadius, kLength,
+                            std::make_shared<LinearPolar>(5.73, -1.0 * kDegree, 0.01, 0.002, 1.0),
+                            o);
 }
 
 // Station g of `size`, the tip included, and the section speeds of a rotor at Ω [rad/s]
@@ -74,14 +77,15 @@ Grid grid_at(int size, double spin, double climb, double t) {
 // then a jump) and compares the grid's loads and warm starts with the one-station path's.
 void expect_grid_matches_stations(const Case& c, double spin, double climb, double inflow) {
   SCOPED_TRACE(describe(c));
-  const BladeElementAerodynamics model = make_model(c);
+  const auto blade = make_model(c);
+  const BladeElementAerodynamics& model = *blade;
   const auto size = static_cast<std::size_t>(c.stations);
   std::vector<InflowStart> grid_starts(size), station_starts(size);
   std::vector<SectionLoads> grid_loads(size);
   for (int k = 0; k < 40; ++k) {
     const double t = k < 30 ? 75e-6 * k : 0.01 * k;
     const Grid grid = grid_at(c.stations, spin * (1.0 + 0.02 * t), climb, t);
-    model.grid_loads(grid.x, grid.tangential, grid.vertical, inflow, grid_starts, grid_loads);
+    model.loads_on_grid(grid.x, grid.tangential, grid.vertical, inflow, grid_starts, grid_loads);
     double largest = 0.0;
     std::vector<SectionLoads> expected(size);
     for (std::size_t g = 0; g < size; ++g) {
@@ -115,8 +119,8 @@ TEST(GridLoads, EqualTheOneStationLoadsForEveryGridSizeAndOption) {
   }
 }
 
-// The uniform inflow's loads when the caller adds v_i itself (UniformInflow::loads_given
-// false), and the uniform thrust pass behind the solve (its answer against momentum theory is
+// The uniform inflow's loads when the caller adds v_i itself (loads_on_grid at U_p + v_i), and the
+// uniform thrust pass behind the solve (its answer against momentum theory is
 // tests/blade_element_test.cpp's).
 TEST(GridLoads, AddTheUniformInflowToEveryStation) {
   expect_grid_matches_stations({InflowKind::uniform, 3, -8.0 * kDegree, true, 21}, 80.0, 0.2, 0.7);
@@ -130,8 +134,8 @@ TEST(GridLoads, AddTheUniformInflowToEveryStation) {
 // to 1e-12 m/s) to the tolerance, and the small steps take one pass over the stations.
 TEST(GridLoads, PredictedUniformInflowEqualsTheSolveWithoutMemory) {
   for (const auto& [blades, climb_start] : {std::pair{1, 0.2}, {3, 0.2}, {1, -0.5}, {3, -0.5}}) {
-    const BladeElementAerodynamics model =
-        make_model({InflowKind::uniform, blades, -8.0 * kDegree, true, 21});
+    const auto blade = make_model({InflowKind::uniform, blades, -8.0 * kDegree, true, 21});
+    const BladeElementAerodynamics& model = *blade;
     const std::size_t size = 21;
     Eigen::VectorXd weights = Eigen::VectorXd::Constant(21, kLength / 20.0);
     weights[0] = weights[20] = 0.5 * kLength / 20.0;
@@ -155,7 +159,6 @@ TEST(GridLoads, PredictedUniformInflowEqualsTheSolveWithoutMemory) {
                    " m/s, evaluation " + std::to_string(k));
       EXPECT_NEAR(predicted.induced_velocity, plain.induced_velocity, 2e-12);
       EXPECT_NEAR(predicted.thrust, plain.thrust, 1e-11 * std::abs(plain.thrust));
-      ASSERT_TRUE(predicted.loads_given);
       double largest = 0.0;
       for (const SectionLoads& l : plain_loads) {
         largest = std::max({largest, std::abs(l.lift), std::abs(l.drag)});
@@ -189,14 +192,15 @@ TEST(GridLoads, StationsOutsideTheVectorizedLoopsGiveTheSameLoads) {
 // A speed that is not finite is refused by the grid as by the station, with the same message.
 TEST(GridLoads, RefuseWhatTheOneStationPathRefuses) {
   for (const InflowKind inflow : {InflowKind::none, InflowKind::bem}) {
-    const BladeElementAerodynamics model = make_model({inflow, 1, 0.0, true, 9});
+    const auto blade = make_model({inflow, 1, 0.0, true, 9});
+    const BladeElementAerodynamics& model = *blade;
     Grid grid = grid_at(9, 80.0, 0.2, 0.0);
     grid.vertical[5] = std::numeric_limits<double>::quiet_NaN();
     std::vector<InflowStart> starts(9);
     std::vector<SectionLoads> loads(9);
     std::string grid_message, station_message;
     try {
-      model.grid_loads(grid.x, grid.tangential, grid.vertical, 0.0, starts, loads);
+      model.loads_on_grid(grid.x, grid.tangential, grid.vertical, 0.0, starts, loads);
     } catch (const std::exception& error) {
       grid_message = error.what();
     }
@@ -208,6 +212,139 @@ TEST(GridLoads, RefuseWhatTheOneStationPathRefuses) {
     }
     EXPECT_FALSE(station_message.empty()) << to_string(inflow);
     EXPECT_EQ(grid_message, station_message) << to_string(inflow);
+  }
+}
+
+// The beam's view (aerodynamic_model.hpp): the model built by the factory for each inflow
+// kind, evaluated through grid_loads and grid_load_derivatives with its own workspace, gives
+// along a trajectory the blade element's own answers: no inflow and BEMT its loads_on_grid
+// (each from its own warm starts), uniform inflow the solve of uniform_inflow from v_i = 0 and
+// the loads at that v_i; the partials are the one-station ones at U_p + v_i (cold-started).
+TEST(AeroInterface, GridLoadsOfEachInflowAreTheBladeElementsOwn) {
+  const AeroRotor rotor{1.2, 0.025, 8.0 * kDegree, kHubRadius, kLength};
+  const auto polar = std::make_shared<LinearPolar>(5.73, -1.0 * kDegree, 0.01, 0.002, 1.0);
+  constexpr int kSize = 21;
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(kSize, kLength / (kSize - 1));
+  weights[0] = weights[kSize - 1] = 0.5 * kLength / (kSize - 1);
+  for (const InflowKind inflow : kInflowKinds) {
+    SCOPED_TRACE(to_string(inflow));
+    BladeElementOptions options;
+    options.inflow = inflow;
+    options.num_blades = 3;
+    options.twist = -8.0 * kDegree;
+    const std::unique_ptr<AerodynamicModel> model =
+        make_aerodynamic_model(AerodynamicsKind::blade_element, rotor, options, polar);
+    const auto* blade = dynamic_cast<const BladeElementAerodynamics*>(model.get());
+    ASSERT_NE(blade, nullptr);
+    EXPECT_EQ(model->has_uniform_inflow(), inflow == InflowKind::uniform);
+    EXPECT_EQ(model->num_blades(), 3);
+    const std::unique_ptr<AeroWorkspace> workspace = model->make_workspace(kSize);
+    std::vector<SectionLoads> loads(kSize), expected(kSize);
+    std::vector<SectionLoadDerivatives> derivatives(kSize);
+    std::vector<InflowStart> starts(kSize);
+    for (int k = 0; k < 25; ++k) {
+      SCOPED_TRACE("evaluation " + std::to_string(k));
+      const double t = k < 20 ? 75e-6 * k : 0.01 * k;
+      const double climb = 0.2 + 0.5 * t;
+      const Grid grid = grid_at(kSize, 80.0 * (1.0 + 0.05 * t), climb, t);
+      const GridSpeeds speeds{grid.x, weights, grid.tangential, grid.vertical, climb};
+      const UniformInflow answer = model->grid_loads(speeds, *workspace, loads);
+      double induced = 0.0;
+      if (inflow == InflowKind::uniform) {
+        const UniformInflow plain =
+            blade->uniform_inflow(grid.x, weights, grid.tangential, grid.vertical, climb, 0.0);
+        EXPECT_NEAR(answer.induced_velocity, plain.induced_velocity, 2e-12);
+        EXPECT_NEAR(answer.thrust, plain.thrust, 1e-11 * std::abs(plain.thrust));
+        EXPECT_GT(answer.induced_velocity, 0.0);  // climbing with upward thrust
+        induced = plain.induced_velocity;
+      } else {
+        EXPECT_EQ(answer.induced_velocity, 0.0);
+        EXPECT_EQ(answer.by_thrust, 0.0);
+      }
+      blade->loads_on_grid(grid.x, grid.tangential, grid.vertical, induced, starts, expected);
+      double largest = 0.0;
+      for (const SectionLoads& l : expected) {
+        largest = std::max({largest, std::abs(l.lift), std::abs(l.drag)});
+      }
+      ASSERT_GT(largest, 0.0);
+      for (std::size_t g = 0; g < expected.size(); ++g) {
+        EXPECT_NEAR(loads[g].lift, expected[g].lift, 1e-10 * largest) << g;
+        EXPECT_NEAR(loads[g].drag, expected[g].drag, 1e-10 * largest) << g;
+        EXPECT_NEAR(loads[g].normal, expected[g].normal, 1e-10 * largest) << g;
+      }
+      model->grid_load_derivatives(speeds, answer.induced_velocity, *workspace, derivatives);
+      for (std::size_t g = 0; g < derivatives.size(); ++g) {
+        const auto i = static_cast<Eigen::Index>(g);
+        const SectionLoadDerivatives d = model->load_derivatives(
+            grid.x[i], grid.tangential[i], grid.vertical[i] + answer.induced_velocity);
+        const double scale =
+            std::abs(d.by_tangential_speed.lift) + std::abs(d.by_vertical_speed.lift) + 1e-300;
+        EXPECT_NEAR(derivatives[g].by_tangential_speed.lift, d.by_tangential_speed.lift,
+                    1e-9 * scale)
+            << g;
+        EXPECT_NEAR(derivatives[g].by_vertical_speed.lift, d.by_vertical_speed.lift, 1e-9 * scale)
+            << g;
+        EXPECT_NEAR(derivatives[g].by_vertical_speed.normal, d.by_vertical_speed.normal,
+                    1e-9 * (std::abs(d.by_vertical_speed.normal) + scale))
+            << g;
+      }
+    }
+  }
+}
+
+// The flat plate through the same interface: every station on its own, exactly its loads()
+// and load_derivatives() (the latter at U_p + v_i), and no inflow.
+TEST(AeroInterface, FlatPlateGridIsItsStations) {
+  const FlatPlateAerodynamics model(1.2, 0.025, 5.0 * kDegree);
+  EXPECT_FALSE(model.has_uniform_inflow());
+  const Grid grid = grid_at(9, 80.0, 0.2, 0.01);
+  const Eigen::VectorXd weights = Eigen::VectorXd::Constant(9, kLength / 8.0);
+  const auto workspace = model.make_workspace(9);
+  std::vector<SectionLoads> loads(9);
+  std::vector<SectionLoadDerivatives> derivatives(9);
+  const GridSpeeds speeds{grid.x, weights, grid.tangential, grid.vertical, 0.2};
+  EXPECT_EQ(model.grid_loads(speeds, *workspace, loads).induced_velocity, 0.0);
+  model.grid_load_derivatives(speeds, 0.3, *workspace, derivatives);
+  for (Eigen::Index g = 0; g < 9; ++g) {
+    const auto k = static_cast<std::size_t>(g);
+    const SectionLoads l = model.loads(grid.x[g], grid.tangential[g], grid.vertical[g]);
+    const SectionLoadDerivatives d =
+        model.load_derivatives(grid.x[g], grid.tangential[g], grid.vertical[g] + 0.3);
+    EXPECT_EQ(loads[k].lift, l.lift);
+    EXPECT_EQ(loads[k].normal, l.normal);
+    EXPECT_EQ(derivatives[k].by_vertical_speed.lift, d.by_vertical_speed.lift);
+    EXPECT_EQ(derivatives[k].by_tangential_speed.drag, d.by_tangential_speed.drag);
+    // (D15): ∂ℓ/∂U_p = ρ c C_L U_p with C_L = 2π α.
+    EXPECT_NEAR(d.by_vertical_speed.lift,
+                1.2 * 0.025 * 2.0 * std::numbers::pi * 5.0 * kDegree * (grid.vertical[g] + 0.3),
+                1e-14);
+  }
+}
+
+// A workspace is its model's, for its grid size: another model's (even of the same kind), or
+// one of another size, is refused before anything is written.
+TEST(AeroInterface, RefusesAForeignOrMissizedWorkspace) {
+  const AeroRotor rotor{1.2, 0.025, 8.0 * kDegree, kHubRadius, kLength};
+  for (const InflowKind inflow : kInflowKinds) {
+    BladeElementOptions options;
+    options.inflow = inflow;
+    const auto model = make_aerodynamic_model(AerodynamicsKind::blade_element, rotor, options);
+    const auto other = make_aerodynamic_model(AerodynamicsKind::blade_element, rotor, options);
+    const Grid grid = grid_at(9, 80.0, 0.2, 0.0);
+    const Eigen::VectorXd weights = Eigen::VectorXd::Constant(9, kLength / 8.0);
+    const GridSpeeds speeds{grid.x, weights, grid.tangential, grid.vertical, 0.2};
+    std::vector<SectionLoads> loads(9);
+    std::vector<SectionLoadDerivatives> derivatives(9);
+    const auto foreign = other->make_workspace(9);
+    const auto small = model->make_workspace(7);
+    EXPECT_THROW(model->grid_loads(speeds, *foreign, loads), std::invalid_argument);
+    EXPECT_THROW(model->grid_loads(speeds, *small, loads), std::invalid_argument);
+    EXPECT_THROW(model->grid_load_derivatives(speeds, 0.0, *foreign, derivatives),
+                 std::invalid_argument);
+    const auto own = model->make_workspace(9);
+    EXPECT_NO_THROW(model->grid_loads(speeds, *own, loads)) << to_string(inflow);
+    std::vector<SectionLoads> short_loads(8);
+    EXPECT_THROW(model->grid_loads(speeds, *own, short_loads), std::invalid_argument);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <numbers>
 
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/analysis/hover.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/model/discretization.hpp"

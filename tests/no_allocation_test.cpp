@@ -50,6 +50,7 @@
 #include <ostream>
 #include <string>
 
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/control/controller.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/dynamics.hpp"

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "rotorbeam/errors.hpp"
-#include "rotorbeam/io/polar_csv.hpp"
 #include "rotorbeam/aero/bemt.hpp"
 #include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/aero/polar.hpp"
+#include "rotorbeam/errors.hpp"
+#include "rotorbeam/io/polar_csv.hpp"
 
 namespace rotorbeam {
 namespace {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "rotorbeam/aero/flat_plate.hpp"
 #include "rotorbeam/model/assumed_modes_beam.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/finite_difference_beam.hpp"

@@ -2,15 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 
 #include "aero/bemt_acceptance.hpp"
-#include "rotorbeam/errors.hpp"
+#include "common/format.hpp"
 #include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/aero/root_finding.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -24,12 +24,6 @@ constexpr double kHalfPi = 0.5 * std::numbers::pi;
 constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-std::string format_number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
 
 // (2/π) arccos(e^{−f}) = (4/π) arcsin(√((1 − e^{−f})/2)), accurate for small f, and its
 // slope dF/df = (2/π) e^{−f}/√(1 − e^{−2f}) (with 1 − e^{−2f} = m (2 − m), m = 1 − e^{−f}).
@@ -77,28 +71,28 @@ void validate(const BemtSection& s, const BemtOptions& options) {
 void validate_in_detail(const BemtSection& s, const BemtOptions& options) {
   const auto finite_positive = [](double value) { return std::isfinite(value) && value > 0.0; };
   if (!finite_positive(s.radius))
-    fail("radius r_s = " + format_number(s.radius) + " m must be > 0");
+    fail("radius r_s = " + format_precise(s.radius) + " m must be > 0");
   if (!finite_positive(s.rotor_radius)) {
-    fail("rotor radius R = " + format_number(s.rotor_radius) + " m must be > 0");
+    fail("rotor radius R = " + format_precise(s.rotor_radius) + " m must be > 0");
   }
   if (!(s.radius <= s.rotor_radius)) {
-    fail("radius r_s = " + format_number(s.radius) +
-         " m lies beyond the rotor radius R = " + format_number(s.rotor_radius) + " m");
+    fail("radius r_s = " + format_precise(s.radius) +
+         " m lies beyond the rotor radius R = " + format_precise(s.rotor_radius) + " m");
   }
   if (s.num_blades < 1)
     fail("number of blades N_b = " + std::to_string(s.num_blades) + " must be >= 1");
-  if (!finite_positive(s.chord)) fail("chord c = " + format_number(s.chord) + " m must be > 0");
+  if (!finite_positive(s.chord)) fail("chord c = " + format_precise(s.chord) + " m must be > 0");
   if (!std::isfinite(s.pitch)) fail("pitch theta must be finite");
   if (!finite_positive(s.tangential_speed)) {
-    fail("tangential speed U_t = " + format_number(s.tangential_speed) +
+    fail("tangential speed U_t = " + format_precise(s.tangential_speed) +
          " m/s must be > 0 (the blade-element model needs a turning rotor)");
   }
   if (!std::isfinite(s.climb_speed)) fail("climb speed V_c must be finite");
   if (!finite_positive(s.air_density)) {
-    fail("air density = " + format_number(s.air_density) + " kg/m^3 must be > 0");
+    fail("air density = " + format_precise(s.air_density) + " kg/m^3 must be > 0");
   }
   if (!finite_positive(options.angle_tolerance)) {
-    fail("angle tolerance = " + format_number(options.angle_tolerance) + " rad must be > 0");
+    fail("angle tolerance = " + format_precise(options.angle_tolerance) + " rad must be > 0");
   }
   if (options.max_evaluations < 1) fail("max_evaluations must be >= 1");
   // F_tip is smallest at |sin φ| = 1; zero there means zero everywhere near φ = ±90°.
@@ -106,20 +100,20 @@ void validate_in_detail(const BemtSection& s, const BemtOptions& options) {
   // (With r_s > 0 and N_b ≥ 1 normal numbers, (N_b/2)(R − r_s)/r_s > 0 exactly when R > r_s:
   // R − r_s ≥ ulp(r_s)/2 cannot underflow to 0 in the quotient.)
   if (options.tip_loss && !(s.radius < s.rotor_radius)) {
-    fail("station r_s = " + format_number(s.radius) +
-         " m is at the tip (R = " + format_number(s.rotor_radius) +
+    fail("station r_s = " + format_precise(s.radius) +
+         " m is at the tip (R = " + format_precise(s.rotor_radius) +
          " m), where the tip-loss factor F = 0 (the thrust vanishes there in the limit, the "
          "in-plane drag load does not); solve just inside the tip or switch tip loss off");
   }
   if (options.root_loss) {
     if (!finite_positive(options.root_radius)) {
-      fail("root radius = " + format_number(options.root_radius) +
+      fail("root radius = " + format_precise(options.root_radius) +
            " m must be > 0 for the root loss");
     }
     if (!(s.radius > options.root_radius &&
           0.5 * s.num_blades * (s.radius - options.root_radius) / options.root_radius > 0.0)) {
-      fail("station r_s = " + format_number(s.radius) + " m is at or inside the root radius " +
-           format_number(options.root_radius) + " m, where the root-loss factor F = 0");
+      fail("station r_s = " + format_precise(s.radius) + " m is at or inside the root radius " +
+           format_precise(options.root_radius) + " m, where the root-loss factor F = 0");
     }
   }
 }
@@ -383,12 +377,12 @@ BemtAngle solve_bracketed(const BemtSection& section, const Polar& polar,
   const double phi_highest = std::min(kHalfPi, section.pitch - range.lowest);
   const auto outside_polar = [&](double phi) {
     return RunError(
-        "BEMT at r_s = " + format_number(section.radius) + " m: no inflow angle with " +
+        "BEMT at r_s = " + format_precise(section.radius) + " m: no inflow angle with " +
         "the effective angle of attack inside polar '" + polar.name() + "' (" +
-        format_number(range.lowest * kDegreesPerRadian) + " to " +
-        format_number(range.highest * kDegreesPerRadian) +
+        format_precise(range.lowest * kDegreesPerRadian) + " to " +
+        format_precise(range.highest * kDegreesPerRadian) +
         " deg) balances blade-element and momentum thrust (the search reached alpha_e = " +
-        format_number((section.pitch - phi) * kDegreesPerRadian) + " deg)");
+        format_precise((section.pitch - phi) * kDegreesPerRadian) + " deg)");
   };
   if (phi_zero < phi_lowest || phi_zero > phi_highest) throw outside_polar(phi_zero);
   const double speed = std::sqrt(section.tangential_speed * section.tangential_speed +
@@ -413,10 +407,10 @@ BemtAngle solve_bracketed(const BemtSection& section, const Polar& polar,
   const auto no_bracket = [&](double end) -> RunError {
     const bool clipped = lifts ? phi_highest < kHalfPi : phi_lowest > -kHalfPi;
     if (clipped) return outside_polar(end);
-    return RunError("BEMT at r_s = " + format_number(section.radius) +
+    return RunError("BEMT at r_s = " + format_precise(section.radius) +
                     " m: no sign change of the residual between phi = " +
-                    format_number(phi_zero * kDegreesPerRadian) + " and " +
-                    format_number(end * kDegreesPerRadian) + " deg (is C_D of polar '" +
+                    format_precise(phi_zero * kDegreesPerRadian) + " and " +
+                    format_precise(end * kDegreesPerRadian) + " deg (is C_D of polar '" +
                     polar.name() + "' negative at alpha_e = theta -+ 90 deg?)");
   };
   if (!std::isfinite(guess)) {

@@ -6,13 +6,13 @@
 #include <numbers>
 #include <string>
 
-#include "common/format.hpp"
 #include "aero/bemt_acceptance.hpp"
 #include "aero/blade_element_detail.hpp"
-#include "rotorbeam/errors.hpp"
+#include "common/format.hpp"
 #include "rotorbeam/aero/bemt.hpp"
 #include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/aero/root_finding.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 
@@ -62,6 +62,8 @@ BladeElementAerodynamics::BladeElementAerodynamics(double air_density, double ch
   if (options_.inflow == InflowKind::bem && options_.root_loss && !(hub_radius_ > 0.0)) {
     throw InputError("aerodynamics.root_loss = true needs hub.radius > 0 (the root radius)");
   }
+  grid_vectorized_ = linear_polar_ != nullptr && !options_.zero_inflow_angle &&
+                     !(options_.inflow == InflowKind::bem && options_.root_loss);
 }
 
 double BladeElementAerodynamics::disc_area() const {
@@ -186,16 +188,20 @@ SectionLoads BladeElementAerodynamics::element_at_angle(double tangential, doubl
   return loads;
 }
 
-BladeElementAerodynamics::StationState BladeElementAerodynamics::station(double x,
-                                                                         double tangential,
-                                                                         double vertical) const {
+// No inflow, or the uniform inflow (already in `vertical`).
+BladeElementAerodynamics::StationState BladeElementAerodynamics::plain_station(
+    double x, double tangential, double vertical) const {
   StationState state;
-  if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
-    // No inflow, the uniform inflow (already in `vertical`), or a rotor not turning forward
-    // at this station, where the BEMT loading ∝ U_t² has fallen to 0 and so has v_i (D68).
-    element(x, tangential, vertical, nullptr, &state);
-    return state;
-  }
+  element(x, tangential, vertical, nullptr, &state);
+  return state;
+}
+
+BladeElementAerodynamics::StationState BladeElementAerodynamics::bemt_station(
+    double x, double tangential, double vertical) const {
+  // A rotor not turning forward at this station: the BEMT loading ∝ U_t² has fallen to 0 and
+  // so has v_i (D68).
+  if (!(tangential > 0.0)) return plain_station(x, tangential, vertical);
+  StationState state;
   const BemtSection section = bemt_section(x, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
   bemt.angle_tolerance = kBemtTolerance;
@@ -206,23 +212,20 @@ BladeElementAerodynamics::StationState BladeElementAerodynamics::station(double 
   return state;
 }
 
-SectionLoads BladeElementAerodynamics::loads(double x, double tangential, double vertical) const {
-  InflowStart cold;
-  return station_loads(x, tangential, vertical, cold);
+SectionLoads BladeElementAerodynamics::plain_station_loads(double x, double tangential,
+                                                           double vertical) const {
+  try {
+    return element(x, tangential, vertical, nullptr, nullptr);
+  } catch (const RunError& error) {
+    rethrow_at_station(error, x, hub_radius_ + x);
+  }
 }
 
-SectionLoads BladeElementAerodynamics::station_loads(double x, double tangential, double vertical,
-                                                     InflowStart& warm_start) const {
-  return station_loads_from(x, tangential, vertical, warm_start, nullptr);
-}
-
-SectionLoads BladeElementAerodynamics::station_loads_from(double x, double tangential,
+SectionLoads BladeElementAerodynamics::bemt_station_loads(double x, double tangential,
                                                           double vertical, InflowStart& warm_start,
                                                           const BemtNewtonState* continued) const {
   try {
-    if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
-      return element(x, tangential, vertical, nullptr, nullptr);
-    }
+    if (!(tangential > 0.0)) return element(x, tangential, vertical, nullptr, nullptr);
     const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start, continued);
     const double phi = angle.inflow_angle;
     if (options_.zero_inflow_angle) {
@@ -238,24 +241,29 @@ SectionLoads BladeElementAerodynamics::station_loads_from(double x, double tange
   }
 }
 
-SectionLoadDerivatives BladeElementAerodynamics::load_derivatives(double x, double tangential,
-                                                                  double vertical) const {
-  InflowStart cold;
-  return station_load_derivatives(x, tangential, vertical, cold);
+SectionLoadDerivatives BladeElementAerodynamics::plain_station_load_derivatives(
+    double x, double tangential, double vertical) const {
+  SectionLoadDerivatives d;
+  try {
+    element(x, tangential, vertical, &d, nullptr);
+  } catch (const RunError& error) {
+    rethrow_at_station(error, x, hub_radius_ + x);
+  }
+  return d;
 }
 
 // BEMT (D72): v_i(U_t, U_p) per station, so the loads' total derivatives carry
 // ∂f/∂w · ∂v_i/∂U; ∂v_i/∂U follows from v_i = U_t tan φ − U_p and the implicit derivative of
 // the annulus residual G(φ; U_t, U_p) = 0 (bemt.hpp): ∂φ/∂U = −G_U/G_φ, with the analytic
 // partials of G (bemt_residual_partials).
-SectionLoadDerivatives BladeElementAerodynamics::station_load_derivatives(
+SectionLoadDerivatives BladeElementAerodynamics::bemt_station_load_derivatives(
     double x, double tangential, double vertical, InflowStart& warm_start) const {
   SectionLoadDerivatives d;
   double phi = 0.0;
   BemtResidual g;  // G's partials at (or within the tolerance of) φ
   g.by_angle = 0.0;
   try {
-    if (options_.inflow != InflowKind::bem || !(tangential > 0.0)) {
+    if (!(tangential > 0.0)) {
       element(x, tangential, vertical, &d, nullptr);
       return d;
     }
@@ -462,7 +470,6 @@ UniformInflow BladeElementAerodynamics::uniform_inflow(
       finish(root.root, 0.0);
     }
   }
-  result.loads_given = keep;
   result.passes = passes;
   // The partials at the answer. In climb or hover with upward thrust v² + V v = w gives them
   // from v alone, ∂v/∂w = 1/(V + 2v), ∂v/∂V = −v/(V + 2v) (D67), without a second curve

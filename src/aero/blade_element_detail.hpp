@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/aero/aerodynamic_model.hpp"
 
 namespace rotorbeam::blade_element_detail {
 

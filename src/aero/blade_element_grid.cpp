@@ -14,8 +14,8 @@
 #include "aero/blade_element_detail.hpp"
 #include "aero/station_batch.hpp"
 #include "aero/vector_math.hpp"
-#include "rotorbeam/errors.hpp"
 #include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -141,44 +141,57 @@ double blade_element_detail::lift_rate_sum(const Eigen::Ref<const Eigen::VectorX
   return sum;
 }
 
-bool BladeElementAerodynamics::grid_vectorized() const {
-  return linear_polar_ != nullptr && !options_.zero_inflow_angle &&
-         !(options_.inflow == InflowKind::bem && options_.root_loss);
-}
-
-void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
-                                          const Eigen::Ref<const Eigen::VectorXd>& tangential,
-                                          const Eigen::Ref<const Eigen::VectorXd>& vertical,
-                                          double inflow, std::span<InflowStart> warm_starts,
-                                          std::span<SectionLoads> loads) const {
-  if (!grid_vectorized()) {
-    AerodynamicModel::grid_loads(stations, tangential, vertical, inflow, warm_starts, loads);
+void BladeElementAerodynamics::plain_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                                                const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                                                const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                                                double inflow,
+                                                std::span<SectionLoads> loads) const {
+  const auto size = static_cast<int>(stations.size());
+  if (!grid_vectorized_) {
+    for (int g = 0; g < size; ++g) {
+      loads[static_cast<std::size_t>(g)] =
+          plain_station_loads(stations[g], tangential[g], vertical[g] + inflow);
+    }
     return;
   }
   const ElementConstants e =
       make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
                              cos_pitch_, *linear_polar_);
-  const auto size = static_cast<int>(stations.size());
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
     gather(stations, tangential, vertical, inflow, begin, n, c);
-    const auto one_station = [&](int i, const BemtNewtonState* continued = nullptr) {
+    ElementChunk out;
+    element_chunk<false>(e, c, out);
+    for (int i = 0; i < n; ++i) {
       const auto g = static_cast<std::size_t>(begin + i);
-      loads[g] = station_loads_from(c.x[i], c.tangential[i], c.wind[i], warm_starts[g], continued);
-    };
-    if (options_.inflow != InflowKind::bem) {
-      ElementChunk out;
-      element_chunk<false>(e, c, out);
-      for (int i = 0; i < n; ++i) {
-        if (out.fine[i]) {
-          loads[static_cast<std::size_t>(begin + i)] = {out.lift[i], out.drag[i], out.normal[i]};
-        } else {
-          one_station(i);
-        }
-      }
-      continue;
+      loads[g] = out.fine[i] ? SectionLoads{out.lift[i], out.drag[i], out.normal[i]}
+                             : plain_station_loads(c.x[i], c.tangential[i], c.wind[i]);
     }
+  }
+}
+
+void BladeElementAerodynamics::bemt_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                                               const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                                               const Eigen::Ref<const Eigen::VectorXd>& vertical,
+                                               double inflow, std::span<InflowStart> warm_starts,
+                                               std::span<SectionLoads> loads) const {
+  const auto size = static_cast<int>(stations.size());
+  if (!grid_vectorized_) {
+    for (int g = 0; g < size; ++g) {
+      const auto k = static_cast<std::size_t>(g);
+      loads[k] =
+          bemt_station_loads(stations[g], tangential[g], vertical[g] + inflow, warm_starts[k]);
+    }
+    return;
+  }
+  const ElementConstants e =
+      make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
+                             cos_pitch_, *linear_polar_);
+  for (int begin = 0; begin < size; begin += kChunk) {
+    const int n = std::min(kChunk, size - begin);
+    ChunkSpeeds c;
+    gather(stations, tangential, vertical, inflow, begin, n, c);
     // BEMT (D68): the annuli of bemt_section(), solved together, with their loads at φ.
     // r_s and θ as bemt_section() makes them, inline (calling it per station costs 40–60 ns
     // of the ≈ 600 ns call).
@@ -206,7 +219,9 @@ void BladeElementAerodynamics::grid_loads(const Eigen::Ref<const Eigen::VectorXd
     for (int i = 0; i < n; ++i) {
       if (!answer.accepted[i]) {
         const BemtNewtonState state = answer.state(i);
-        one_station(i, answer.continues[i] ? &state : nullptr);
+        const auto g = static_cast<std::size_t>(begin + i);
+        loads[g] = bemt_station_loads(c.x[i], c.tangential[i], c.wind[i], warm_starts[g],
+                                      answer.continues[i] ? &state : nullptr);
         continue;
       }
       SectionLoads& l = loads[static_cast<std::size_t>(begin + i)];
@@ -251,7 +266,7 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
       rethrow_at_station(error, stations[g], hub_radius_ + stations[g]);
     }
   };
-  if (!grid_vectorized()) {
+  if (!grid_vectorized_) {
     for (Eigen::Index g = 0; g < size; ++g) one_station(g);
   } else {
     const ElementConstants e =

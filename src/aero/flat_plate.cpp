@@ -1,11 +1,7 @@
-#include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/flat_plate.hpp"
 
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
-
-#include "rotorbeam/aero/blade_element.hpp"
-#include "rotorbeam/model/parameters.hpp"
 
 namespace rotorbeam {
 
@@ -41,27 +37,6 @@ SectionLoadDerivatives FlatPlateAerodynamics::load_derivatives(double /*x*/,
            normal_per_speed_squared_ * by_t},
           {lift_per_speed_squared_ * by_p, drag_per_speed_squared_ * by_p,
            normal_per_speed_squared_ * by_p}};
-}
-
-std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
-                                                         const Parameters& parameters) {
-  return make_aerodynamic_model(kind, parameters, BladeElementOptions{}, nullptr);
-}
-
-std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
-                                                         const Parameters& parameters,
-                                                         const BladeElementOptions& options,
-                                                         std::shared_ptr<const Polar> polar) {
-  switch (kind) {
-    case AerodynamicsKind::flat_plate:
-      return std::make_unique<FlatPlateAerodynamics>(parameters.air_density, parameters.chord,
-                                                     parameters.angle_of_attack);
-    case AerodynamicsKind::blade_element:
-      return std::make_unique<BladeElementAerodynamics>(
-          parameters.air_density, parameters.chord, parameters.angle_of_attack,
-          parameters.hub_radius, parameters.length, std::move(polar), options);
-  }
-  throw std::invalid_argument("make_aerodynamic_model: not an AerodynamicsKind");
 }
 
 }  // namespace rotorbeam

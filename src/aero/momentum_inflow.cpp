@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "aero/vortex_ring_fit.hpp"
-#include "rotorbeam/errors.hpp"
+#include "common/format.hpp"
 #include "rotorbeam/aero/root_finding.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -19,12 +19,6 @@ using vortex_ring_fit::fit;
 using vortex_ring_fit::fit_slope;
 using vortex_ring_fit::kBlendSlope;
 using vortex_ring_fit::kKappa;
-
-std::string format_number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
 
 // The curve for a disc loading w = v_h² ≥ 0 [m²/s²] and climb speed V [m/s]; by_loading is
 // ∂v_i/∂w [s/m]. Every branch is written so that it loses no digits to cancellation.
@@ -79,11 +73,11 @@ UpwardThrustInflow upward_thrust_inflow(double loading, double climb_speed) {
 
 void require_disc(double air_density, double disc_area, const char* where) {
   if (!(std::isfinite(air_density) && air_density > 0.0)) {
-    throw InputError(std::string(where) + ": air density = " + format_number(air_density) +
+    throw InputError(std::string(where) + ": air density = " + format_precise(air_density) +
                      " kg/m^3 must be > 0 and finite");
   }
   if (!(std::isfinite(disc_area) && disc_area > 0.0)) {
-    throw InputError(std::string(where) + ": disc area = " + format_number(disc_area) +
+    throw InputError(std::string(where) + ": disc area = " + format_precise(disc_area) +
                      " m^2 must be > 0 and finite");
   }
 }
@@ -93,7 +87,7 @@ void require_disc(double air_density, double disc_area, const char* where) {
 double hover_induced_velocity(double thrust, double air_density, double disc_area) {
   require_disc(air_density, disc_area, "hover induced velocity");
   if (!std::isfinite(thrust)) {
-    throw InputError("hover induced velocity: thrust = " + format_number(thrust) +
+    throw InputError("hover induced velocity: thrust = " + format_precise(thrust) +
                      " N must be finite");
   }
   const double loading = thrust / (2.0 * air_density * disc_area);
@@ -104,14 +98,14 @@ MomentumInflow momentum_inflow(double thrust, double climb_speed, double air_den
                                double disc_area) {
   require_disc(air_density, disc_area, "momentum inflow");
   if (!std::isfinite(thrust) || !std::isfinite(climb_speed)) {
-    throw InputError("momentum inflow: thrust = " + format_number(thrust) +
-                     " N and climb speed = " + format_number(climb_speed) + " m/s must be finite");
+    throw InputError("momentum inflow: thrust = " + format_precise(thrust) +
+                     " N and climb speed = " + format_precise(climb_speed) + " m/s must be finite");
   }
   const double loading_per_thrust = 1.0 / (2.0 * air_density * disc_area);  // [1/(kg/m)]
   const double loading = thrust * loading_per_thrust;
   if (!std::isfinite(loading)) {
     throw RunError("momentum inflow: the disc loading T/(2 rho A) overflows (T = " +
-                   format_number(thrust) + " N, A = " + format_number(disc_area) + " m^2)");
+                   format_precise(thrust) + " N, A = " + format_precise(disc_area) + " m^2)");
   }
   MomentumInflow result = momentum_inflow_of_loading(loading, climb_speed);
   result.by_thrust *= loading_per_thrust;
@@ -142,11 +136,11 @@ CoupledInflowSolution solve_coupled_inflow(const std::function<double(double)>& 
                                            const CoupledInflowOptions& options) {
   require_disc(air_density, disc_area, "coupled inflow");
   if (!std::isfinite(climb_speed)) {
-    throw InputError("coupled inflow: climb speed = " + format_number(climb_speed) +
+    throw InputError("coupled inflow: climb speed = " + format_precise(climb_speed) +
                      " m/s must be finite");
   }
   if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance))) {
-    throw InputError("coupled inflow: tolerance = " + format_number(options.tolerance) +
+    throw InputError("coupled inflow: tolerance = " + format_precise(options.tolerance) +
                      " m/s must be > 0 and finite");
   }
   if (options.max_evaluations < 2) throw InputError("coupled inflow: max_evaluations must be >= 2");
@@ -157,8 +151,8 @@ CoupledInflowSolution solve_coupled_inflow(const std::function<double(double)>& 
     const double thrust = thrust_of_inflow(induced_velocity);
     ++evaluations;
     if (!std::isfinite(thrust)) {
-      throw RunError("coupled inflow: the thrust function returned " + format_number(thrust) +
-                     " N at v_i = " + format_number(induced_velocity) + " m/s");
+      throw RunError("coupled inflow: the thrust function returned " + format_precise(thrust) +
+                     " N at v_i = " + format_precise(induced_velocity) + " m/s");
     }
     return thrust;
   };
@@ -183,7 +177,7 @@ CoupledInflowSolution solve_coupled_inflow(const std::function<double(double)>& 
     while ((far_value > 0.0) == (near_value > 0.0) && far_value != 0.0) {
       if (evaluations >= options.max_evaluations || !std::isfinite(2.0 * step)) {
         throw RunError("coupled inflow: no induced velocity balances the thrust up to |v_i| = " +
-                       format_number(std::abs(far_end)) +
+                       format_precise(std::abs(far_end)) +
                        " m/s (does the thrust grow as fast as v_i^2?)");
       }
       near_end = far_end;
@@ -214,7 +208,7 @@ double coupled_inflow_sensitivity(const MomentumInflow& at_solution, double thru
   const double sensitivity = numerator / denominator;
   if (denominator == 0.0 || !std::isfinite(sensitivity)) {
     throw RunError("coupled inflow sensitivity: 1 - (dv_i/dT)(dT/dv_i) = " +
-                   format_number(denominator) + " and the numerator " + format_number(numerator) +
+                   format_precise(denominator) + " and the numerator " + format_precise(numerator) +
                    " give no finite derivative (the coupled inflow is not locally unique)");
   }
   return sensitivity;

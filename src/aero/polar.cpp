@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstdio>
 #include <numbers>
 #include <string>
 #include <utility>
 
+#include "common/format.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
@@ -17,15 +17,9 @@ constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 // No section's force coefficients come near this; larger values are a unit or column mix-up.
 constexpr double kLargestCoefficient = 1000.0;
 
-std::string format_number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
-}
-
 [[noreturn]] void throw_not_finite(double angle_of_attack, const std::string& polar_name) {
   throw RunError("polar '" + polar_name + "': the effective angle of attack is not finite (" +
-                 format_number(angle_of_attack) + ")");
+                 format_precise(angle_of_attack) + ")");
 }
 
 }  // namespace
@@ -52,7 +46,7 @@ LinearPolar::LinearPolar(double lift_curve_slope, double zero_lift_angle, double
                                                    {"c_d2 [1/rad^2]", drag_quadratic}};
   for (const auto& [what, value] : inputs) {
     if (!std::isfinite(value)) {
-      throw InputError(std::string("linear polar: ") + what + " = " + format_number(value) +
+      throw InputError(std::string("linear polar: ") + what + " = " + format_precise(value) +
                        " must be finite");
     }
   }
@@ -89,7 +83,7 @@ TablePolar::TablePolar(PolarTable table, OutOfRangePolicy policy, std::string na
   }
   for (std::size_t i = 0; i < rows; ++i) {
     const std::string row = "row " + std::to_string(i + 1) + " (angle " +
-                            format_number(table_.angles[i] * kDegreesPerRadian) + " deg): ";
+                            format_precise(table_.angles[i] * kDegreesPerRadian) + " deg): ";
     if (!std::isfinite(table_.angles[i]) || !std::isfinite(table_.lift[i]) ||
         !std::isfinite(table_.drag[i])) {
       throw InputError(where + row + "angle, C_L and C_D must be finite");
@@ -97,12 +91,12 @@ TablePolar::TablePolar(PolarTable table, OutOfRangePolicy policy, std::string na
     if (std::abs(table_.lift[i]) > kLargestCoefficient ||
         std::abs(table_.drag[i]) > kLargestCoefficient) {
       throw InputError(where + row +
-                       "|C_L| and |C_D| must be <= 1000 (C_L = " + format_number(table_.lift[i]) +
-                       ", C_D = " + format_number(table_.drag[i]) + ")");
+                       "|C_L| and |C_D| must be <= 1000 (C_L = " + format_precise(table_.lift[i]) +
+                       ", C_D = " + format_precise(table_.drag[i]) + ")");
     }
     if (i > 0 && !(table_.angles[i] > table_.angles[i - 1])) {
       throw InputError(where + row + "angles must be strictly increasing (previous row: " +
-                       format_number(table_.angles[i - 1] * kDegreesPerRadian) + " deg)");
+                       format_precise(table_.angles[i - 1] * kDegreesPerRadian) + " deg)");
     }
   }
   lift_slopes_.resize(rows - 1);
@@ -139,10 +133,10 @@ PolarCoefficients TablePolar::coefficients(double angle_of_attack) const {
   if (angle_of_attack < angles.front() || angle_of_attack > angles.back()) {
     if (policy_ == OutOfRangePolicy::error) {
       throw RunError("polar '" + name_ + "': effective angle of attack " +
-                     format_number(angle_of_attack * kDegreesPerRadian) +
+                     format_precise(angle_of_attack * kDegreesPerRadian) +
                      " deg is outside the table's range [" +
-                     format_number(angles.front() * kDegreesPerRadian) + ", " +
-                     format_number(angles.back() * kDegreesPerRadian) +
+                     format_precise(angles.front() * kDegreesPerRadian) + ", " +
+                     format_precise(angles.back() * kDegreesPerRadian) +
                      "] deg; extend the table or use the clamp policy");
     }
     const std::size_t end = angle_of_attack < angles.front() ? 0 : last;

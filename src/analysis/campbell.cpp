@@ -4,9 +4,9 @@
 #include <string>
 
 #include "common/format.hpp"
+#include "rotorbeam/aero/root_finding.hpp"
 #include "rotorbeam/analysis/rotating_frequencies.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/aero/root_finding.hpp"
 
 namespace rotorbeam {
 

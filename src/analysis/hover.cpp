@@ -4,10 +4,10 @@
 #include <memory>
 #include <numbers>
 
-#include "rotorbeam/errors.hpp"
 #include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/aero/momentum_inflow.hpp"
 #include "rotorbeam/aero/root_finding.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 

@@ -17,6 +17,10 @@ inline std::string format_significant(double value, int digits) {
   return fmt::format("{:.{}g}", value, digits);
 }
 
+/// `value` with ten significant digits (%.10g): the air-load models' messages, where the
+/// values of an annulus or a polar row that agree to six digits must still read apart.
+inline std::string format_precise(double value) { return format_significant(value, 10); }
+
 /// "<value> s".
 inline std::string format_seconds(double value) { return format_number(value) + " s"; }
 

@@ -30,6 +30,18 @@ void DiscretizationOptions::validate() const {
   }
 }
 
+AeroRotor aero_rotor(const Parameters& parameters) {
+  return {parameters.air_density, parameters.chord, parameters.angle_of_attack,
+          parameters.hub_radius, parameters.length};
+}
+
+std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
+                                                         const Parameters& parameters,
+                                                         const BladeElementOptions& options,
+                                                         std::shared_ptr<const Polar> polar) {
+  return make_aerodynamic_model(kind, aero_rotor(parameters), options, std::move(polar));
+}
+
 std::unique_ptr<HubBeamSystem> make_discretization(const Parameters& parameters,
                                                    const DiscretizationOptions& options) {
   options.validate();

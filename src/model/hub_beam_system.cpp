@@ -44,10 +44,9 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
           &grid_drag_dp, &grid_normal_dt, &grid_normal_dp, &grid_tangential, &grid_vertical}) {
       v->setZero(grid_size);
     }
-    grid_inflow_start.resize(static_cast<std::size_t>(grid_size));
     grid_loads.resize(static_cast<std::size_t>(grid_size));
-    grid_loads_by_inflow.resize(static_cast<std::size_t>(grid_size));
-    for (auto* v : {&lift_rate_tangential, &lift_rate_vertical}) v->resize(grid_loads.size());
+    grid_load_derivatives.resize(static_cast<std::size_t>(grid_size));
+    aero = system.aerodynamics_->make_workspace(grid_size);
     for (auto* v : {&coordinates, &stiffness, &rhs, &unit, &jacobian_coordinates,
                     &jacobian_velocities, &jacobian_mass_times_c, &jacobian_mass_times_cdot,
                     &centrifugal, &tension, &tension_rate}) {
@@ -68,16 +67,16 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
       grid_normal_dp;
   /// U_t, U_p at x_g without induced velocity [m/s]: what the uniform inflow solve needs
   Eigen::VectorXd grid_tangential, grid_vertical;
-  /// The last uniform inflow (docs/model.md (D70)), for the Jacobian's inflow term
+  /// The air loads ℓ, d, f_n at x_g [N/m] and their ∂/∂(U_t, U_p) [N·s/m²]
+  std::vector<SectionLoads> grid_loads;
+  std::vector<SectionLoadDerivatives> grid_load_derivatives;
+  /// The last uniform inflow (docs/model.md (D70)), for the Jacobian's inflow term (zero
+  /// without one)
   UniformInflow inflow;
-  /// What the inflow solves keep between evaluations (D70), (D72): per grid station the BEMT's
-  /// last φ with its speeds and sensitivities (inflow_start.hpp); the uniform solve's loads at
-  /// v_i with their ∂/∂v_i, and its memory (StationLoadBuffers). The answers do not depend on
-  /// them beyond the solvers' tolerances (tests/blade_element_test.cpp, grid_loads_test.cpp).
-  std::vector<InflowStart> grid_inflow_start;
-  std::vector<SectionLoads> grid_loads, grid_loads_by_inflow;
-  std::vector<double> lift_rate_tangential, lift_rate_vertical;
-  UniformInflowMemory inflow_memory;
+  /// What the air-load model's inflow solvers keep between evaluations (its warm starts),
+  /// made by it for the load grid; the answers do not depend on it beyond the solvers'
+  /// tolerances (tests/blade_element_test.cpp, grid_loads_test.cpp).
+  std::unique_ptr<AeroWorkspace> aero;
   /// ∂b/∂v_i at the state, for the Jacobian's inflow term (D71) [N·s/m]
   Eigen::VectorXd inflow_forces;
   // Per beam coordinate (n).
@@ -125,6 +124,7 @@ HubBeamSystem::HubBeamSystem(const Parameters& parameters,
   cos_alpha_ = std::cos(parameters_.angle_of_attack);
   // N_b identical blades deflecting alike (docs/model.md (D74)): the hub rows carry N_b blades.
   blades_ = aerodynamics_->num_blades();
+  uniform_inflow_ = aerodynamics_->has_uniform_inflow();
   assert(blades_ >= 1.0);
   total_mass_ = parameters_.hub_mass + blades_ * parameters_.beam_mass();
   stiffened_ = parameters_.centrifugal_stiffening;
@@ -153,28 +153,14 @@ void HubBeamSystem::finish_setup() {
   centrifugal_sparse_ = centrifugal_stiffness_.sparseView(0.0, 0.0);
 }
 
-// The air loads on the grid from the section speeds in workspace.grid_tangential/_vertical:
-// the uniform inflow first when the model has one (D70), then per station (D15) or (D65)–(D68).
+// The air loads on the grid from the section speeds in workspace.grid_tangential/_vertical,
+// with the model's inflow (the uniform one (D70), or per station), (D15) or (D65)–(D68).
 // Sets W_g f_n,g in workspace.grid_normal; returns the hub's lift Σ N_b W ℓ [N] and drag
 // moment Σ N_b W (r+x) d [N·m] (N_b identical blades, docs/model.md §13, (D74)).
 std::pair<double, double> HubBeamSystem::air_loads(double climb_rate, Workspace& workspace) const {
-  double inflow = 0.0;
-  bool loads_given = false;
-  if (aerodynamics_->has_uniform_inflow()) {
-    // Predicted from the last evaluation (the answer does not depend on it beyond 1e-12
-    // m/s); the solve leaves the loads at v_i in workspace.grid_loads.
-    workspace.inflow = aerodynamics_->uniform_inflow(
-        grid_points_, grid_weights_, workspace.grid_tangential, workspace.grid_vertical, climb_rate,
-        workspace.inflow_memory.last.induced_velocity,
-        {workspace.grid_loads, workspace.grid_loads_by_inflow, workspace.lift_rate_tangential,
-         workspace.lift_rate_vertical, &workspace.inflow_memory});
-    inflow = workspace.inflow.induced_velocity;
-    loads_given = workspace.inflow.loads_given;
-  }
-  if (!loads_given) {
-    aerodynamics_->grid_loads(grid_points_, workspace.grid_tangential, workspace.grid_vertical,
-                              inflow, workspace.grid_inflow_start, workspace.grid_loads);
-  }
+  workspace.inflow = aerodynamics_->grid_loads(
+      {grid_points_, grid_weights_, workspace.grid_tangential, workspace.grid_vertical, climb_rate},
+      *workspace.aero, workspace.grid_loads);
   double lift_total = 0.0;
   double drag_moment = 0.0;
   for (Eigen::Index g = 0; g < grid_points_.size(); ++g) {
@@ -387,15 +373,14 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
   Eigen::VectorXd& grid_scratch = ws.grid_scratch;
 
   // Load derivatives on the grid, weighted by W_g (N_b W_g on the hub's lift and drag)
-  // (grid_velocity and the uniform inflow are set by generalized_forces).
-  const bool uniform_inflow = aerodynamics_->has_uniform_inflow();
-  const double inflow = uniform_inflow ? ws.inflow.induced_velocity : 0.0;
+  // (grid_velocity, the section speeds without inflow in grid_tangential and grid_vertical,
+  // and the uniform inflow are set by generalized_forces).
+  const bool uniform_inflow = uniform_inflow_;
+  aerodynamics_->grid_load_derivatives(
+      {grid_points_, grid_weights_, ws.grid_tangential, ws.grid_vertical, climb_rate},
+      ws.inflow.induced_velocity, *ws.aero, ws.grid_load_derivatives);
   for (Eigen::Index g = 0; g < grid_size; ++g) {
-    const double arm = radius + grid_points_[g];
-    const double tangential = arm * angular_velocity - sin_alpha_ * grid_velocity[g];
-    const double vertical = climb_rate + cos_alpha_ * grid_velocity[g] + inflow;
-    const SectionLoadDerivatives d = aerodynamics_->station_load_derivatives(
-        grid_points_[g], tangential, vertical, ws.grid_inflow_start[g]);
+    const SectionLoadDerivatives& d = ws.grid_load_derivatives[static_cast<std::size_t>(g)];
     const double w = grid_weights_[g];
     grid_lift_dt[g] = blades * w * d.by_tangential_speed.lift;
     grid_lift_dp[g] = blades * w * d.by_vertical_speed.lift;

@@ -141,7 +141,7 @@ BemtAngle solve_bemt_inflow_angle(const BemtSection& section, const Polar& polar
                                   const BemtOptions& options, InflowStart& start);
 
 /// Where the fast path's Newton iteration stands after its first step, taken elsewhere (the
-/// time loop's solve of many stations at once, src/model/bemt_batch.cpp, hands over the
+/// time loop's solve of many stations at once, src/aero/bemt_batch.cpp, hands over the
 /// stations whose first step it does not accept).
 struct BemtNewtonState {
   double angle = 0.0;       ///< the next iterate x₁ = x₀ + δ₀ [rad]

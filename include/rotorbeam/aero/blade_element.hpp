@@ -2,98 +2,88 @@
 // Blade-element aerodynamics with induced inflow inside the time simulation (docs/model.md
 // §13, (D65)–(D68) and (D70)–(D72)): the exact inflow angle, lift ⊥ and drag ∥ to the relative
 // wind, a polar behind polar.hpp, linear twist, N_b identical blades, and the induced velocity
-// from nothing, momentum theory for the whole disc (uniform) or BEMT per station.
+// from nothing, momentum theory for the whole disc (uniform) or BEMT per station. One final
+// class per inflow kind (blade_element_inflow.cpp), chosen by make_blade_element: the
+// evaluations do not ask which inflow they solve.
 
 #include <Eigen/Core>
-#include <array>
 #include <memory>
 #include <span>
 
 #include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/aero/bemt.hpp"
+#include "rotorbeam/aero/inflow_start.hpp"
 #include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
 
-/// How the induced velocity is found (aerodynamics.inflow in the configuration).
-enum class InflowKind {
-  none,     ///< v_i = 0: the blade element sees only its own motion
-  uniform,  ///< one v_i for the disc, momentum theory (D67), solved per evaluation (D70)
-  bem,      ///< v_i per station from BEMT with Prandtl's losses (D68)
+/// What a uniform inflow solve keeps for the next one (StationLoadBuffers::memory), so that it
+/// starts from a first-order prediction of v_i: its answer and the climb rate it was solved
+/// at, the residual's slope at its last pass, per station (the buffers' spans) the lift's
+/// rates W ∂ℓ/∂U_t and W ∂ℓ/∂U_p, and their sum against its speeds. Default: nothing kept yet.
+struct UniformInflowMemory {
+  bool valid = false;
+  UniformInflow last;        ///< the last answer with its partials
+  double climb_rate = 0.0;   ///< ḣ it was solved at [m/s]
+  double pass_inflow = 0.0;  ///< v_i of its last pass [m/s]
+  double pass_slope = 0.0;   ///< ∂g/∂v_i there [-] (g = v − v_i^momentum(T(v)), (D70))
+  /// Σ_g W_g (∂ℓ/∂U_t U_t + ∂ℓ/∂U_p U_p) at its speeds [N]
+  double lift_rate_sum = 0.0;
 };
-inline constexpr std::array kInflowKinds{InflowKind::none, InflowKind::uniform, InflowKind::bem};
-constexpr const char* to_string(InflowKind kind) {
-  switch (kind) {
-    case InflowKind::none:
-      return "none";
-    case InflowKind::uniform:
-      return "uniform";
-    case InflowKind::bem:
-      return "bem";
-  }
-  return "?";
-}
 
-/// The polar of a blade-element model (aerodynamics.polar in the configuration).
-enum class PolarKind { flat_plate, linear, table };
-inline constexpr std::array kPolarKinds{PolarKind::flat_plate, PolarKind::linear, PolarKind::table};
-constexpr const char* to_string(PolarKind kind) {
-  switch (kind) {
-    case PolarKind::flat_plate:
-      return "flat-plate";
-    case PolarKind::linear:
-      return "linear";
-    case PolarKind::table:
-      return "table";
-  }
-  return "?";
-}
-
-/// What, besides the polar, defines the blade-element model.
-struct BladeElementOptions {
-  int num_blades = 1;  ///< N_b ≥ 1 [-]
-  double twist = 0.0;  ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
-  InflowKind inflow = InflowKind::uniform;  ///< how v_i is found
-  bool tip_loss = true;                     ///< Prandtl's tip loss (BEMT only)
-  bool root_loss = false;                   ///< Prandtl's root loss at the hub radius (BEMT only)
-  /// Test only: φ forced to 0 in (D65)–(D66) (W keeps U_p + v_i). With the flat-plate polar
-  /// and no inflow this is the paper's flat plate (D15) exactly.
-  bool zero_inflow_angle = false;
+/// The caller's room for the per-station loads at the solved uniform inflow and their
+/// derivatives by the inflow (scratch of the solve), each of the size of the load grid.
+struct StationLoadBuffers {
+  std::span<SectionLoads> loads;      ///< ℓ, d, f_n at U_p + v_i [N/m]
+  std::span<SectionLoads> by_inflow;  ///< their ∂/∂v_i [N·s/m²]
+  /// Optional, kept between solves for the prediction (UniformInflowMemory): the last solve's
+  /// W_g ∂ℓ/∂U_t and W_g ∂ℓ/∂U_p per station [N·s/m], and its answer.
+  std::span<double> lift_rate_tangential, lift_rate_vertical;
+  UniformInflowMemory* memory = nullptr;
 };
 
 /// A blade element of chord c at the section pitch α + α_tw(x) (D65), on the rotor of hub
-/// radius r and blade length L (disc area π(r + L)²).
-class BladeElementAerodynamics final : public AerodynamicModel {
+/// radius r and blade length L (disc area π(r + L)²), with the inflow of options.inflow. The
+/// physics of the section is here; make_blade_element builds the final class of that inflow
+/// (blade_element_inflow.cpp), which implements the virtual evaluations below.
+class BladeElementAerodynamics : public AerodynamicModel {
  public:
-  /// InputError for N_b < 1, |α + twist| ≥ 90° anywhere on the blade, ρ_f ≤ 0 with inflow.
-  BladeElementAerodynamics(double air_density, double chord, double pitch, double hub_radius,
-                           double length, std::shared_ptr<const Polar> polar,
-                           const BladeElementOptions& options);
-
-  SectionLoads loads(double x, double tangential_speed, double vertical_speed) const override;
-  SectionLoadDerivatives load_derivatives(double x, double tangential_speed,
-                                          double vertical_speed) const override;
-  SectionLoads station_loads(double x, double tangential_speed, double vertical_speed,
-                             InflowStart& warm_start) const override;
-  SectionLoadDerivatives station_load_derivatives(double x, double tangential_speed,
-                                                  double vertical_speed,
-                                                  InflowStart& warm_start) const override;
   std::string name() const override { return "blade-element"; }
   int num_blades() const override { return options_.num_blades; }
-  bool has_uniform_inflow() const override { return options_.inflow == InflowKind::uniform; }
+
+  /// loads() and load_derivatives() for one station of the time loop: `warm_start` is this
+  /// station's slot of a per-station inflow solve (BEMT: the previous evaluation's φ, its
+  /// speeds and sensitivities, inflow_start.hpp), updated on return; the other inflows
+  /// ignore it. The answer does not depend on it beyond the solver's tolerance.
+  virtual SectionLoads station_loads(double x, double tangential_speed, double vertical_speed,
+                                     InflowStart& warm_start) const = 0;
+  virtual SectionLoadDerivatives station_load_derivatives(double x, double tangential_speed,
+                                                          double vertical_speed,
+                                                          InflowStart& warm_start) const = 0;
+  /// station_loads at every station at once: loads[g] at x_g = stations[g] [m], U_t =
+  /// tangential[g] and U_p = vertical[g] + inflow [m/s], from and updating warm_starts[g]
+  /// (each span of the grid's size). Equal to the calls one station at a time to round-off;
+  /// vectorized over the stations with the linear polar (blade_element_grid.cpp), another
+  /// polar, or root loss with BEMT, one station at a time. No allocation.
+  virtual void loads_on_grid(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                             const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                             const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                             std::span<InflowStart> warm_starts,
+                             std::span<SectionLoads> loads) const = 0;
+
+  /// The disc's uniform inflow (D70) for sections at `stations` x_g [m] with quadrature
+  /// weights W_g [m] and speeds U_t,g, U_p,g [m/s] (without inflow), hub climb rate ḣ [m/s],
+  /// whatever options.inflow says; the solve may start from `warm_start` [m/s] (NaN: a cold
+  /// start) or from `buffers.memory`'s prediction, its answer does not depend on either
+  /// beyond 1e-12 m/s. When buffers.loads and buffers.by_inflow have the grid's size, the
+  /// per-station loads at v_i are left in buffers.loads. No allocation.
   UniformInflow uniform_inflow(const Eigen::Ref<const Eigen::VectorXd>& stations,
                                const Eigen::Ref<const Eigen::VectorXd>& weights,
                                const Eigen::Ref<const Eigen::VectorXd>& tangential_speeds,
                                const Eigen::Ref<const Eigen::VectorXd>& vertical_speeds,
                                double climb_rate, double warm_start,
-                               StationLoadBuffers buffers) const override;
-  using AerodynamicModel::uniform_inflow;
-  /// Vectorized over the stations with the linear polar (blade_element_grid.cpp); another
-  /// polar, or root loss with BEMT, one station at a time.
-  void grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
-                  const Eigen::Ref<const Eigen::VectorXd>& tangential,
-                  const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
-                  std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const override;
+                               StationLoadBuffers buffers = {}) const;
 
   /// Everything about one station, for hover output: φ, v_i, α_e, C_L, C_D, F, f_z, f_t.
   struct StationState {
@@ -105,13 +95,47 @@ class BladeElementAerodynamics final : public AerodynamicModel {
     double loss_factor = 1.0;       ///< F [-]
     SectionLoads loads;             ///< f_z (lift), f_t (drag), f_n per blade [N/m]
   };
-  StationState station(double x, double tangential_speed, double vertical_speed) const;
+  virtual StationState station(double x, double tangential_speed, double vertical_speed) const = 0;
 
   double section_pitch(double x) const { return pitch_ + options_.twist * x / length_; }  ///< [rad]
   double rotor_radius() const { return hub_radius_ + length_; }                           ///< R [m]
   double disc_area() const;  ///< π R² [m²]
   const Polar& polar() const { return *polar_; }
   const BladeElementOptions& options() const { return options_; }
+
+ protected:
+  /// InputError for N_b < 1, |α + twist| ≥ 90° anywhere on the blade, ρ_f ≤ 0 with inflow.
+  BladeElementAerodynamics(double air_density, double chord, double pitch, double hub_radius,
+                           double length, std::shared_ptr<const Polar> polar,
+                           const BladeElementOptions& options);
+
+  // --- One station (blade_element.cpp). A polar's or solve's RunError names the station.
+  /// The loads (and their partials) of a section that solves no inflow of its own: (D65)–(D66)
+  /// at U_p = `vertical_speed` (any uniform inflow in it).
+  SectionLoads plain_station_loads(double x, double tangential_speed, double vertical_speed) const;
+  SectionLoadDerivatives plain_station_load_derivatives(double x, double tangential_speed,
+                                                        double vertical_speed) const;
+  StationState plain_station(double x, double tangential_speed, double vertical_speed) const;
+  /// The same with the station's BEMT inflow (D68), (D72), solved from `warm_start` (updated)
+  /// or continued from a first Newton step taken by the chunked solve (`continued`; null: from
+  /// the warm start's prediction). A station not turning forward (U_t ≤ 0) solves none.
+  SectionLoads bemt_station_loads(double x, double tangential_speed, double vertical_speed,
+                                  InflowStart& warm_start,
+                                  const BemtNewtonState* continued = nullptr) const;
+  SectionLoadDerivatives bemt_station_load_derivatives(double x, double tangential_speed,
+                                                       double vertical_speed,
+                                                       InflowStart& warm_start) const;
+  StationState bemt_station(double x, double tangential_speed, double vertical_speed) const;
+
+  // --- The grid (blade_element_grid.cpp): loads_on_grid without and with BEMT.
+  void plain_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                        const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                        const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                        std::span<SectionLoads> loads) const;
+  void bemt_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                       const Eigen::Ref<const Eigen::VectorXd>& tangential,
+                       const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
+                       std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const;
 
  private:
   /// The BEMT problem of station x at these section speeds (blade_element.cpp).
@@ -130,18 +154,12 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   /// (bemt.hpp).
   BemtAngle bemt_angle(double x, double tangential_speed, double vertical_speed,
                        InflowStart& warm_start, const BemtNewtonState* continued = nullptr) const;
-  /// station_loads(), with BEMT continued from a first Newton step taken by the chunked solve
-  /// (`continued`; null: from the warm start's prediction).
-  SectionLoads station_loads_from(double x, double tangential_speed, double vertical_speed,
-                                  InflowStart& warm_start, const BemtNewtonState* continued) const;
   /// The loads at a given inflow angle φ [rad] (D65)–(D66), W = U_t/cos φ.
   SectionLoads element_at_angle(double x, double tangential_speed, double inflow_angle) const;
   /// The same from sin φ, cos φ [-] and the polar at θ − φ (a BEMT solve's last evaluation).
   SectionLoads element_at_angle(double tangential_speed, double sin_inflow_angle,
                                 double cos_inflow_angle, const PolarCoefficients& c) const;
 
-  /// Whether grid_loads and thrust_pass take the vectorized loops (blade_element_grid.cpp).
-  bool grid_vectorized() const;
   /// One pass of the uniform inflow's Newton iteration (D70) at inflow v_i [m/s]: returns
   /// T(v_i) = N_b Σ W_g f_z,g [N] and sets slope = ∂T/∂v_i [N·s/m]; the loads and their ∂/∂v_i
   /// go to `buffers` when they have the grid's size.
@@ -160,13 +178,19 @@ class BladeElementAerodynamics final : public AerodynamicModel {
   std::shared_ptr<const Polar> polar_;
   const LinearPolar* linear_polar_ = nullptr;  ///< polar_ when it is linear (inlined), else null
   BladeElementOptions options_;
+  /// Whether the grid's loads and thrust_pass take the vectorized loops: the linear polar,
+  /// φ not forced to 0, and no root loss with BEMT (blade_element_grid.cpp). Set at
+  /// construction.
+  bool grid_vectorized_ = false;
 };
 
-/// The model of that kind for `parameters`; the blade element with `options` and `polar`
-/// (null: the flat-plate polar).
-std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
-                                                         const Parameters& parameters,
-                                                         const BladeElementOptions& options,
-                                                         std::shared_ptr<const Polar> polar);
+/// The blade element with `options` (its inflow among them) and `polar` (null: the flat-plate
+/// polar): ρ_f [kg/m³], chord c [m], root pitch α [rad], hub radius r [m], blade length L [m].
+/// InputError as BladeElementAerodynamics' constructor.
+std::unique_ptr<BladeElementAerodynamics> make_blade_element(double air_density, double chord,
+                                                             double pitch, double hub_radius,
+                                                             double length,
+                                                             std::shared_ptr<const Polar> polar,
+                                                             const BladeElementOptions& options);
 
 }  // namespace rotorbeam

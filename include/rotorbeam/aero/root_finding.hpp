@@ -7,6 +7,9 @@
 // The rotor-aerodynamics solvers use it as the fallback of a safeguarded Newton iteration
 // (find_root_newton below), which keeps Brent's guarantee and converges in 1–3 evaluations
 // from a good start.
+// It lives in aero/ with its main users; the beam (model/) uses none of it, and the analyses
+// (analysis/: Campbell crossings, the hover and climb trims) reach it through their
+// dependency on model → aero. Header-only.
 
 #include <algorithm>
 #include <cmath>

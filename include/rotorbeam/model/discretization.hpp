@@ -7,7 +7,7 @@
 #include <string>
 
 #include "rotorbeam/aero/aerodynamic_model.hpp"
-#include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
 
@@ -25,6 +25,16 @@ struct DiscretizationOptions {
   std::shared_ptr<const Polar> polar;  ///< its polar; null: the flat plate
   void validate() const;               ///< InputError naming the key
 };
+
+/// The rotor of `parameters` as its air loads see it (ρ_f, c, α, r, L).
+AeroRotor aero_rotor(const Parameters& parameters);
+
+/// The air-load model of that kind for `parameters` (aerodynamics_factory.hpp); the blade
+/// element with `options` and `polar` (null: the flat-plate polar).
+std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
+                                                         const Parameters& parameters,
+                                                         const BladeElementOptions& options = {},
+                                                         std::shared_ptr<const Polar> polar = {});
 
 std::unique_ptr<HubBeamSystem> make_discretization(const Parameters& parameters,
                                                    const DiscretizationOptions& options);

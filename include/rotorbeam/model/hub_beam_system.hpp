@@ -164,7 +164,9 @@ class HubBeamSystem : public Dynamics {
                           Eigen::Ref<Eigen::VectorXd> forces, Workspace& workspace) const;
 
   double sin_alpha_ = 0, cos_alpha_ = 0;
-  double blades_ = 1.0;    ///< N_b, from the aerodynamic model, as a factor [-] (D74)
+  double blades_ = 1.0;  ///< N_b, from the aerodynamic model, as a factor [-] (D74)
+  /// Whether the air loads solve a disc-wide inflow, which the Jacobian differentiates (D71)
+  bool uniform_inflow_ = false;
   double total_mass_ = 0;  ///< m_H + N_b m_b [kg]
   // Constant parts of the hub Schur complement: N_b Cᵀ M_cc⁻¹ C with C = [cos α m_c, −sin α s_c].
   double schur_hh_ = 0, schur_ht_ = 0, schur_tt_ = 0;

@@ -1,0 +1,24 @@
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
+
+#include <stdexcept>
+
+#include "rotorbeam/aero/blade_element.hpp"
+#include "rotorbeam/aero/flat_plate.hpp"
+
+namespace rotorbeam {
+
+std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
+                                                         const AeroRotor& rotor,
+                                                         const BladeElementOptions& options,
+                                                         std::shared_ptr<const Polar> polar) {
+  switch (kind) {
+    case AerodynamicsKind::flat_plate:
+      return std::make_unique<FlatPlateAerodynamics>(rotor.air_density, rotor.chord, rotor.pitch);
+    case AerodynamicsKind::blade_element:
+      return make_blade_element(rotor.air_density, rotor.chord, rotor.pitch, rotor.hub_radius,
+                                rotor.length, std::move(polar), options);
+  }
+  throw std::invalid_argument("make_aerodynamic_model: not an AerodynamicsKind");
+}
+
+}  // namespace rotorbeam
