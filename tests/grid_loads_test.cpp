@@ -273,19 +273,31 @@ TEST(AeroInterface, GridLoadsOfEachInflowAreTheBladeElementsOwn) {
         EXPECT_NEAR(loads[g].normal, expected[g].normal, 1e-10 * largest) << g;
       }
       model->grid_load_derivatives(speeds, answer.induced_velocity, *workspace, derivatives);
-      for (std::size_t g = 0; g < derivatives.size(); ++g) {
+      // Against the cold-started one-station partials, to the grid's largest (the solves end
+      // within 1e-13 rad of φ; at the tip, F → 0, a station's own partials are tiny).
+      std::vector<SectionLoadDerivatives> cold(derivatives.size());
+      double largest_rate = 0.0;
+      for (std::size_t g = 0; g < cold.size(); ++g) {
         const auto i = static_cast<Eigen::Index>(g);
-        const SectionLoadDerivatives d = model->load_derivatives(
-            grid.x[i], grid.tangential[i], grid.vertical[i] + answer.induced_velocity);
-        const double scale =
-            std::abs(d.by_tangential_speed.lift) + std::abs(d.by_vertical_speed.lift) + 1e-300;
-        EXPECT_NEAR(derivatives[g].by_tangential_speed.lift, d.by_tangential_speed.lift,
-                    1e-9 * scale)
+        cold[g] = model->load_derivatives(grid.x[i], grid.tangential[i],
+                                          grid.vertical[i] + answer.induced_velocity);
+        largest_rate = std::max({largest_rate, std::abs(cold[g].by_tangential_speed.lift),
+                                 std::abs(cold[g].by_vertical_speed.lift),
+                                 std::abs(cold[g].by_vertical_speed.normal)});
+      }
+      ASSERT_GT(largest_rate, 0.0);
+      for (std::size_t g = 0; g < cold.size(); ++g) {
+        EXPECT_NEAR(derivatives[g].by_tangential_speed.lift, cold[g].by_tangential_speed.lift,
+                    1e-9 * largest_rate)
             << g;
-        EXPECT_NEAR(derivatives[g].by_vertical_speed.lift, d.by_vertical_speed.lift, 1e-9 * scale)
+        EXPECT_NEAR(derivatives[g].by_vertical_speed.lift, cold[g].by_vertical_speed.lift,
+                    1e-9 * largest_rate)
             << g;
-        EXPECT_NEAR(derivatives[g].by_vertical_speed.normal, d.by_vertical_speed.normal,
-                    1e-9 * (std::abs(d.by_vertical_speed.normal) + scale))
+        EXPECT_NEAR(derivatives[g].by_vertical_speed.normal, cold[g].by_vertical_speed.normal,
+                    1e-9 * largest_rate)
+            << g;
+        EXPECT_NEAR(derivatives[g].by_tangential_speed.drag, cold[g].by_tangential_speed.drag,
+                    1e-9 * largest_rate)
             << g;
       }
     }
