@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "rotorbeam/model/aerodynamics.hpp"
-#include "rotorbeam/model/blade_element.hpp"
+#include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
 #include "rotorbeam/model/polar.hpp"
@@ -46,6 +46,16 @@ struct DiscretizationOptions {
   std::shared_ptr<const Polar> polar = default_polar();
   void validate() const;  ///< InputError naming the key
 };
+
+/// The rotor of `parameters` as its air loads see it (ρ_f, c, α, r, L).
+AeroRotor aero_rotor(const Parameters& parameters);
+
+/// The air-load model of that kind for `parameters` (aerodynamics_factory.hpp); the blade
+/// element with `options` and `polar` (null: the flat-plate polar).
+std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
+                                                         const Parameters& parameters,
+                                                         const BladeElementOptions& options = {},
+                                                         std::shared_ptr<const Polar> polar = {});
 
 std::unique_ptr<HubBeamSystem> make_discretization(const Parameters& parameters,
                                                    const DiscretizationOptions& options);

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/errors.hpp"
-#include "rotorbeam/model/aerodynamics.hpp"
 
 namespace rotorbeam::blade_element_detail {
 
