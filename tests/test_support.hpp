@@ -36,6 +36,7 @@ inline Parameters paper_parameters() {
 inline DiscretizationOptions paper_discretization(DiscretizationOptions options = {}) {
   options.aerodynamics = AerodynamicsKind::flat_plate;
   options.blade_element = BladeElementOptions{};
+  options.blade_element.inflow = InflowKind::uniform;  // the structs' default before presets
   options.polar = nullptr;
   return options;
 }

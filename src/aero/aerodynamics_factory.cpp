@@ -4,8 +4,16 @@
 
 #include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/aero/flat_plate.hpp"
+#include "rotorbeam/aero/polar.hpp"
 
 namespace rotorbeam {
+
+std::shared_ptr<const Polar> default_polar() {
+  using P = DefaultLinearPolar;
+  static const std::shared_ptr<const Polar> polar = std::make_shared<LinearPolar>(
+      P::lift_slope, P::zero_lift_angle, P::drag0, P::drag1, P::drag2);
+  return polar;
+}
 
 std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
                                                          const AeroRotor& rotor,

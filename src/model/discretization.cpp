@@ -9,19 +9,6 @@
 
 namespace rotorbeam {
 
-std::shared_ptr<const Polar> default_polar() {
-  using P = DefaultLinearPolar;
-  static const std::shared_ptr<const Polar> polar = std::make_shared<LinearPolar>(
-      P::lift_slope, P::zero_lift_angle, P::drag0, P::drag1, P::drag2);
-  return polar;
-}
-
-BladeElementOptions default_blade_element_options() {
-  BladeElementOptions options;
-  options.inflow = InflowKind::bem;
-  return options;
-}
-
 void DiscretizationOptions::validate() const {
   if (nodes < FiniteDifferenceBeam::kMinNodes) {
     throw InputError("discretization.nodes = " + std::to_string(nodes) + ": must be at least " +

@@ -71,13 +71,25 @@ constexpr const char* to_string(PolarKind kind) {
 struct BladeElementOptions {
   int num_blades = 1;  ///< N_b ≥ 1 [-]
   double twist = 0.0;  ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
-  InflowKind inflow = InflowKind::uniform;  ///< how v_i is found
+  InflowKind inflow = InflowKind::bem;  ///< how v_i is found (a configuration's default)
   bool tip_loss = true;                     ///< Prandtl's tip loss (BEMT only)
   bool root_loss = false;                   ///< Prandtl's root loss at the hub radius (BEMT only)
   /// Test only: φ forced to 0 in (D65)–(D66) (W keeps U_p + v_i). With the flat-plate polar
   /// and no inflow this is the paper's flat plate (D15) exactly.
   bool zero_inflow_angle = false;
 };
+
+/// The section polar of a new model: aerodynamics.polar = "linear" with its default
+/// coefficients (docs/model.md §13), C_L = a (α_e − α_0), C_D = c_d0 + c_d1 α_e + c_d2 α_e².
+struct DefaultLinearPolar {
+  static constexpr double lift_slope = 5.73;      ///< a [1/rad]
+  static constexpr double zero_lift_angle = 0.0;  ///< α_0 [rad]
+  static constexpr double drag0 = 0.01;           ///< c_d0 [-]
+  static constexpr double drag1 = 0.0;            ///< c_d1 [1/rad]
+  static constexpr double drag2 = 1.0;            ///< c_d2 [1/rad²]
+};
+/// That polar (one shared, immutable instance).
+std::shared_ptr<const Polar> default_polar();
 
 /// The rotor as its air loads see it.
 struct AeroRotor {

@@ -10,24 +10,8 @@
 #include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
-#include "rotorbeam/model/polar.hpp"
 
 namespace rotorbeam {
-
-/// The section polar of a new model: aerodynamics.polar = "linear" with its default
-/// coefficients (docs/model.md §13), C_L = a (α_e − α_0), C_D = c_d0 + c_d1 α_e + c_d2 α_e².
-struct DefaultLinearPolar {
-  static constexpr double lift_slope = 5.73;      ///< a [1/rad]
-  static constexpr double zero_lift_angle = 0.0;  ///< α_0 [rad]
-  static constexpr double drag0 = 0.01;           ///< c_d0 [-]
-  static constexpr double drag1 = 0.0;            ///< c_d1 [1/rad]
-  static constexpr double drag2 = 1.0;            ///< c_d2 [1/rad²]
-};
-/// That polar (one shared, immutable instance).
-std::shared_ptr<const Polar> default_polar();
-/// A new model's blade elements: one blade, no twist, BEMT per station (aerodynamics.inflow =
-/// "bem") with Prandtl's tip loss, as a configuration's defaults.
-BladeElementOptions default_blade_element_options();
 
 /// Defaults: those of a configuration (the key table), a rotor engineer's model: blade
 /// elements with BEMT inflow and the linear polar. The paper's flat plate (D15) is
@@ -41,7 +25,7 @@ struct DiscretizationOptions {
   int tip_load_points = 0;
   AerodynamicsKind aerodynamics = AerodynamicsKind::blade_element;  ///< the air-load model
   /// For AerodynamicsKind::blade_element.
-  BladeElementOptions blade_element = default_blade_element_options();
+  BladeElementOptions blade_element;
   /// Its polar; null: the flat-plate polar C_L = 2π α_e.
   std::shared_ptr<const Polar> polar = default_polar();
   void validate() const;  ///< InputError naming the key
