@@ -127,8 +127,7 @@ void run(const HoverArguments& arguments) {
   if (arguments.plot)
     run_python_module("rotorbeam.plot", {"hover", directory.string()}, "hover figure", directory);
   std::cout << "rotorbeam hover: " << sweep.size() << " pitch" << (sweep.size() == 1 ? "" : "es")
-            << "; files in " << directory.string() << '
-';
+            << "; files in " << directory.string() << '\n';
 }
 
 }  // namespace
