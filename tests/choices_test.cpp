@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rotorbeam/aero/aerodynamic_model.hpp"
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/control/control_options.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/dynamics.hpp"
