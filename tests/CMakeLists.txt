@@ -5,7 +5,8 @@ include(GoogleTest)
 # tests/data/carex) and the built command-line tool at ROTORBEAM_CLI (end-to-end tests).
 
 # Tests of the Riccati solver link only it and its JSON reader: it stands alone.
-set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test)
+set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test
+  riccati_differential_test)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${TEST_SOURCES})
