@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "rotorbeam/errors.hpp"
 
@@ -329,6 +330,12 @@ CareProblem parse_care_problem(std::string_view json_text, std::string_view sour
         matrix_from_json(required(root, "G", source, " (give 'B' and 'R', or 'G')"), "G", source);
     require_shape(problem.G, n, n, "G", source, "like A");
   }
+  const auto terminal = root.find("Qf");
+  if (terminal != root.end() && !terminal->is_null()) {
+    MatrixXd Qf = matrix_from_json(*terminal, "Qf", source);
+    require_shape(Qf, n, n, "Qf", source, "like A");
+    problem.Qf = std::move(Qf);
+  }
   const auto exact = root.find("X_exact");
   if (exact != root.end() && !exact->is_null()) {
     MatrixXd X = matrix_from_json(*exact, "X_exact", source);
@@ -395,7 +402,8 @@ void write_care_problem(std::ostream& out, const CareProblem& problem) {
   } else {
     write_matrix(out, "G", problem.G, false);
   }
-  write_matrix(out, "Q", problem.Q, !problem.X_exact.has_value());
+  write_matrix(out, "Q", problem.Q, !problem.X_exact.has_value() && !problem.Qf.has_value());
+  if (problem.Qf) write_matrix(out, "Qf", *problem.Qf, !problem.X_exact.has_value());
   if (problem.X_exact) write_matrix(out, "X_exact", *problem.X_exact, true);
   out << "}\n";
 }
@@ -441,6 +449,71 @@ void write_care_result(std::ostream& out, const CareResult& result,
   out << "  \"error_vs_exact\": ";
   write_number(out, error_vs_exact.value_or(std::numeric_limits<double>::quiet_NaN()), true);
   out << "\n}\n";
+}
+
+void write_riccati_differential_result(std::ostream& out, const RiccatiDifferentialResult& result,
+                                       double horizon, bool whole_trajectory) {
+  auto figure = [&](const char* key, double value, bool last = false) {
+    out << "  " << quoted(key) << ": ";
+    write_number(out, value, true);
+    out << (last ? "\n" : ",\n");
+  };
+  auto matrices = [&](const char* key, const std::vector<MatrixXd>& list) {
+    out << "  " << quoted(key) << ": [";
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      out << (k == 0 ? "\n    [" : ",\n    [");
+      for (Index i = 0; i < list[k].rows(); ++i) {
+        out << (i == 0 ? "[" : ", [");
+        for (Index j = 0; j < list[k].cols(); ++j) {
+          if (j > 0) out << ", ";
+          write_number(out, list[k](i, j));
+        }
+        out << ']';
+      }
+      out << ']';
+    }
+    out << (list.empty() ? "],\n" : "\n  ],\n");
+  };
+  std::size_t initial = result.times.size();  // the index of t = 0, if requested
+  for (std::size_t k = 0; k < result.times.size() && initial == result.times.size(); ++k) {
+    if (result.times[k] == 0) initial = k;
+  }
+  const Index n = result.X.empty() ? result.care.X.rows() : result.X.front().rows();
+  out << "{\n  \"status\": \"success\",\n";
+  out << "  \"message\": "
+      << (result.message.empty() ? std::string("null") : quoted(std::string_view(result.message))) << ",\n";
+  out << "  \"method\": " << quoted(to_string(result.method)) << ",\n";
+  figure("horizon", horizon);
+  out << "  \"n\": " << n << ",\n";
+  if (initial < result.X.size()) {
+    write_matrix(out, "X", result.X[initial], false);
+    if (initial < result.K.size()) write_matrix(out, "K", result.K[initial], false);
+  }
+  if (whole_trajectory) {
+    out << "  \"times\": [";
+    for (std::size_t k = 0; k < result.times.size(); ++k) {
+      if (k > 0) out << ", ";
+      write_number(out, result.times[k]);
+    }
+    out << "],\n";
+    matrices("X_t", result.X);
+    if (!result.K.empty()) matrices("K_t", result.K);
+  }
+  figure("closed_form_error_estimate", result.closed_form_error_estimate);
+  out << "  \"hamiltonian_steps\": " << result.hamiltonian_steps << ",\n";
+  const bool have_infinity = result.care_tried && result.care.ok();
+  out << "  \"care_status\": "
+      << (result.care_tried ? quoted(to_string(result.care.status)) : std::string("null")) << ",\n";
+  if (have_infinity) write_matrix(out, "X_infinity", result.care.X, false);
+  figure("care_relative_residual",
+         have_infinity ? result.care.relative_residual : std::numeric_limits<double>::quiet_NaN());
+  // ‖X(0) − X∞‖_F / ‖X∞‖_F: how far the horizon is from the infinite one.
+  const bool compare = have_infinity && initial < result.X.size() && result.care.X.norm() > 0;
+  figure("distance_to_care_solution",
+         compare ? (result.X[initial] - result.care.X).norm() / result.care.X.norm()
+                 : std::numeric_limits<double>::quiet_NaN());
+  figure("seconds", result.seconds, true);
+  out << "}\n";
 }
 
 void write_care_result(const std::filesystem::path& path, const CareResult& result,

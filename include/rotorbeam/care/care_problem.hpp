@@ -20,6 +20,9 @@ struct CareProblem {
   Eigen::MatrixXd Q;  ///< n×n state weight
   Eigen::MatrixXd G;  ///< n×n B R⁻¹ Bᵀ when given instead of B, R; 0×0 otherwise
   std::optional<Eigen::MatrixXd> X_exact;  ///< known solution, when the file has one
+  /// n×n terminal weight X(t_f) = Q_f of the finite-horizon problem (riccati_differential.hpp),
+  /// when the file has one ("Qf"); the algebraic solve ignores it
+  std::optional<Eigen::MatrixXd> Qf;
 
   bool has_input_matrices() const { return B.size() > 0; }  ///< B and R (not G) given
   Eigen::Index num_states() const { return A.rows(); }

@@ -4,7 +4,9 @@
 // with the keys
 //
 //     "A": n×n,  "Q": n×n,  and either "B": n×m with "R": m×m, or "G": n×n,
-//     "X_exact": n×n or null (optional),  "id", "name": strings (optional);
+//     "X_exact": n×n or null (optional),  "Qf": n×n or null (optional: the terminal weight of
+//     the Riccati differential equation, `rotorbeam care --horizon`; 0 when absent),
+//     "id", "name": strings (optional);
 //
 // matrices are lists of rows of numbers. Other keys are ignored; when B and R are given, G is
 // ignored too (the solver forms G = B R⁻¹ Bᵀ itself). Writing uses 17 significant digits, so
@@ -22,6 +24,7 @@
 
 #include "rotorbeam/care/care_problem.hpp"
 #include "rotorbeam/care/riccati.hpp"
+#include "rotorbeam/care/riccati_differential.hpp"
 
 namespace rotorbeam {
 
@@ -53,5 +56,14 @@ void write_care_result(std::ostream& out, const CareResult& result,
                        std::optional<double> error_vs_exact = {});
 void write_care_result(const std::filesystem::path& path, const CareResult& result,
                        std::optional<double> error_vs_exact = {});
+
+/// Writes a Riccati differential equation result as JSON, in the style of write_care_result:
+/// status, message (why the fallback, or null), method, horizon [s], n, X and K at t = 0
+/// (when 0 is among the times), the times [s] with X_t (and K_t) as lists of matrices when
+/// `whole_trajectory`, closed_form_error_estimate, hamiltonian_steps, seconds, and the
+/// algebraic solve of X∞ (care_status, X_infinity, care_relative_residual, distance of X(0)
+/// from X∞) when it was tried. Non-finite figures are written as null.
+void write_riccati_differential_result(std::ostream& out, const RiccatiDifferentialResult& result,
+                                       double horizon, bool whole_trajectory);
 
 }  // namespace rotorbeam
