@@ -64,6 +64,50 @@ nlohmann::json read_summary(const fs::path& directory) {
 
 // ---- Bad input: exit status 2 --------------------------------------------------------------
 
+// care --horizon (the Riccati differential equation): bad horizons, times and terminal
+// weights are refused with one line naming the option or key, and nothing is written.
+TEST_F(CliErrors, CareHorizonBadInput) {
+  const std::string scalar = R"({"A": [[0]], "B": [[1]], "R": [[1]], "Q": [[1]])";
+  const std::string problem = write_file("scalar.json", scalar + "}").string();
+  const std::string solution = (dir_ / "solution.json").string();
+  auto care = [&](std::vector<std::string> extra) {
+    std::vector<std::string> arguments = {"care", problem, "--out", solution};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return run(arguments);
+  };
+  expect_bad_setting(care({"--horizon", "0"}), {"--horizon 0", "positive"}, solution);
+  expect_bad_setting(care({"--horizon", "-2"}), {"--horizon -2", "positive"}, solution);
+  expect_bad_setting(care({"--horizon", "inf"}), {"--horizon"}, solution);
+  expect_bad_setting(care({"--horizon", "1", "--times", "0,1.5"}),
+                     {"--times", "1.5 s is outside [0, --horizon]"}, solution);
+  expect_bad_setting(care({"--horizon", "1", "--times", "0,x"}), {"--times"}, solution);
+  expect_bad_setting(care({"--horizon", "1", "--samples", "1"}), {"--samples 1"}, solution);
+  expect_bad_setting(care({"--horizon", "1", "--samples", "3", "--times", "0"}),
+                     {"--times and --samples"}, solution);
+  expect_bad_setting(care({"--samples", "3"}), {"need --horizon"}, solution);
+  expect_bad_setting(care({"--horizon", "1", "--method", "newton"}), {"--horizon"}, solution);
+  const std::string wrong_shape =
+      write_file("wrong_shape.json", scalar + R"(, "Qf": [[1, 0], [0, 1]]})").string();
+  expect_bad_setting(run({"care", wrong_shape, "--horizon", "1", "--out", solution}),
+                     {"wrong_shape.json", "'Qf' is 2×2"}, solution);
+  const std::string indefinite =
+      write_file("indefinite.json", scalar + R"(, "Qf": [[-1]]})").string();
+  expect_bad_setting(run({"care", indefinite, "--horizon", "1", "--out", solution}),
+                     {"Q_f is not positive semidefinite"}, solution);
+}
+
+// A horizon the solution cannot reach: Q = −1 makes X = −tan(T − t) escape at T − t = π/2.
+TEST_F(CliErrors, CareHorizonPastAnEscapeFails) {
+  const std::string problem =
+      write_file("escape.json", R"({"A": [[0]], "B": [[1]], "R": [[1]], "Q": [[-1]]})").string();
+  const std::string solution = (dir_ / "solution.json").string();
+  const CliResult result = run({"care", problem, "--horizon", "2", "--out", solution});
+  EXPECT_EQ(result.status, 1) << result.error;
+  EXPECT_EQ(result.error.rfind("rotorbeam: run failed: ", 0), 0u) << result.error;
+  EXPECT_NE(result.error.find("escapes to infinity"), std::string::npos) << result.error;
+  EXPECT_FALSE(fs::exists(solution));
+}
+
 TEST_F(CliErrors, MissingConfigFile) {
   const std::string missing = (dir_ / "no_such.toml").string();
   expect_bad_setting(run({"run", missing, "--out", out().string()}), {missing, "No such file"},
