@@ -40,3 +40,10 @@ target_compile_options(sweep_benchmark PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(aerodynamics_benchmark aerodynamics_benchmark.cpp)
 target_link_libraries(aerodynamics_benchmark PRIVATE rotorbeam benchmark::benchmark)
 target_compile_options(aerodynamics_benchmark PRIVATE -Wall -Wextra -Wpedantic)
+# X(0) of the Riccati differential equation against the CARE solves of the same SDRE matrices
+# (bench/riccati_differential_benchmark.cpp; docs/performance.md, "Riccati differential
+# equation").
+add_executable(riccati_differential_benchmark riccati_differential_benchmark.cpp)
+target_link_libraries(riccati_differential_benchmark PRIVATE rotorbeam::care rotorbeam::care_json benchmark::benchmark)
+target_compile_definitions(riccati_differential_benchmark PRIVATE ROTORBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(riccati_differential_benchmark PRIVATE -Wall -Wextra -Wpedantic)

@@ -20,7 +20,7 @@ from ._config import Config
 from ._control import STATE_NAMES, PdController, SdreController, Simulation
 from ._errors import ConfigError, RiccatiError, RunError
 from ._results import TIMESERIES_COLUMNS, RiccatiProblem, RunResult
-from ._riccati import CareResult, care, care_relative_residual, solve_continuous_are
+from ._riccati import CareResult, care, care_relative_residual, solve_continuous_are, solve_riccati_differential
 from ._run import run
 
 __version__: str = _rotorbeam.__version__

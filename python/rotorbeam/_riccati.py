@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
 from . import _rotorbeam
 from ._errors import RiccatiError
 
-__all__ = ["CareResult", "care", "solve_continuous_are", "care_relative_residual"]
+__all__ = ["CareResult", "care", "solve_continuous_are", "care_relative_residual", "solve_riccati_differential"]
 
 
 @dataclass(repr=False)
@@ -106,3 +106,26 @@ def care_relative_residual(a: Any, b: Any, q: Any, r: Any, x: Any) -> float:
     (double precision; G = F Fᵀ with F = B L⁻ᵀ, R = L Lᵀ)."""
     return _rotorbeam.care_relative_residual(_matrix("a", a), _matrix("b", b), _matrix("q", q), _matrix("r", r),
                                              _matrix("x", x))
+
+
+def solve_riccati_differential(a: Any, b: Any, q: Any, r: Any, qf: Any, t_f: float, times: Sequence[float], *,
+                               method: str = "automatic") -> np.ndarray:
+    """X(t) of the Riccati differential equation of the finite-horizon LQ problem,
+
+        −dX/dt = AᵀX + XA − XBR⁻¹BᵀX + Q,   X(t_f) = Q_f,
+
+    at each of ``times`` (in [0, t_f], any order): an array of shape (len(times), n, n); the
+    gain at t is R⁻¹BᵀX(t) (docs/model.md §16). A, B, Q, R as for ``care`` (Q, R symmetric,
+    R positive definite), Q_f n×n symmetric positive semidefinite, t_f > 0 [s]. As t_f → ∞,
+    X(0) tends to ``solve_continuous_are(a, b, q, r)``.
+
+    method  "automatic": the closed form about the CARE solution when one exists and its error
+            estimate is small, else Hamiltonian (Davison–Maki) steps; "closed-form" or
+            "hamiltonian-steps" to force one.
+
+    Bad input raises ConfigError (a ValueError); a solution that escapes to infinity on the
+    horizon (possible for an indefinite Q) raises RunError.
+    """
+    A, B, Q, R, Qf = _matrix("a", a), _matrix("b", b), _matrix("q", q), _matrix("r", r), _matrix("qf", qf)
+    stack, _ = _rotorbeam.riccati_differential(A, B, Q, R, Qf, float(t_f), [float(t) for t in times], method)
+    return stack

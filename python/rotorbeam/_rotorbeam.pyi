@@ -4,7 +4,7 @@ The package's public API (rotorbeam.Config, run, care, …) wraps these function
 through it. Matrices are float64 NumPy arrays; dicts are documented at the wrappers.
 """
 
-from typing import Any, Callable, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -55,6 +55,16 @@ def sweep_list(spec: str, out: Optional[str]) -> Dict[str, Any]: ...
 def sweep_case(spec: str, out: str, case_id: str) -> Dict[str, Any]: ...
 def sweep_tables(spec: str, out: Optional[str], jobs: int) -> Dict[str, Any]: ...
 def care_relative_residual(A: npt.ArrayLike, B: npt.ArrayLike, Q: npt.ArrayLike, R: npt.ArrayLike, X: npt.ArrayLike) -> float: ...
+def riccati_differential(
+    A: npt.ArrayLike,
+    B: npt.ArrayLike,
+    Q: npt.ArrayLike,
+    R: npt.ArrayLike,
+    Qf: npt.ArrayLike,
+    t_f: float,
+    times: Sequence[float],
+    method: str,
+) -> Tuple[np.ndarray, str]: ...
 
 class Controller:
     """A library controller with its own plant (SdreController, PdController)."""

@@ -1,7 +1,9 @@
 // The Riccati solver (care/riccati.hpp) on NumPy matrices: the direct solve or Newton–Kleinman
-// from a start, every figure of CareResult, and the Lyapunov certificate of the result.
+// from a start, every figure of CareResult, and the Lyapunov certificate of the result; the
+// Riccati differential equation (care/riccati_differential.hpp) as a stack of X(t).
 #include "bindings.hpp"
 #include "rotorbeam/care/riccati.hpp"
+#include "rotorbeam/care/riccati_differential.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam::python {
@@ -91,6 +93,44 @@ py::dict care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
   return out;
 }
 
+// riccati_differential(A, B, Q, R, Qf, t_f, times, method) -> (X stack (k, n, n), method used).
+py::tuple riccati_differential(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                               const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                               const Eigen::MatrixXd& Qf, double horizon,
+                               const std::vector<double>& times, const std::string& method) {
+  RiccatiDifferentialOptions options;
+  bool known = false;
+  for (const auto candidate :
+       {RiccatiDifferentialMethod::automatic, RiccatiDifferentialMethod::closed_form,
+        RiccatiDifferentialMethod::hamiltonian_steps}) {
+    if (method == to_string(candidate)) {
+      options.method = candidate;
+      known = true;
+    }
+  }
+  if (!known) {
+    throw InputError("method = \"" + method +
+                     "\": expected \"automatic\", \"closed-form\" or \"hamiltonian-steps\"");
+  }
+  RiccatiDifferentialResult result;
+  {
+    py::gil_scoped_release release;
+    result = solve_riccati_differential(A, B, R, Q, Qf, horizon, times, options);
+  }
+  const Eigen::Index n = A.rows();
+  std::vector<double> values;
+  values.reserve(result.X.size() * static_cast<std::size_t>(n * n));
+  for (const Eigen::MatrixXd& X : result.X) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = 0; j < n; ++j) values.push_back(X(i, j));
+    }
+  }
+  py::array_t<double> stack = to_numpy(
+      std::move(values), {static_cast<py::ssize_t>(result.X.size()), static_cast<py::ssize_t>(n),
+                          static_cast<py::ssize_t>(n)});
+  return py::make_tuple(stack, to_string(result.method));
+}
+
 }  // namespace
 
 void bind_care(py::module_& m) {
@@ -104,6 +144,9 @@ void bind_care(py::module_& m) {
          const Eigen::MatrixXd& X) { return care_relative_residual(A, B, R, Q, X); },
       py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("X"),
       "‖AᵀX + XA − XBR⁻¹BᵀX + Q‖_F / (2‖AᵀX‖_F + ‖XBR⁻¹BᵀX‖_F + ‖Q‖_F), in double precision");
+  m.def("riccati_differential", &riccati_differential, py::arg("A"), py::arg("B"), py::arg("Q"),
+        py::arg("R"), py::arg("Qf"), py::arg("t_f"), py::arg("times"), py::arg("method"),
+        "Riccati differential equation; see rotorbeam.solve_riccati_differential");
 }
 
 }  // namespace rotorbeam::python

@@ -100,3 +100,58 @@ def test_failures_raise_riccati_error_with_the_reason():
     assert raised.value.status == "singular_or_indefinite_R"
     with pytest.raises(rotorbeam.ConfigError, match="shapes"):
         rotorbeam.care(np.eye(2), np.eye(3), np.eye(2), np.eye(3))
+
+
+# --- The Riccati differential equation (docs/model.md §16) ---------------------------------------
+
+def test_riccati_differential_scalar_tanh():
+    # a = 0, b = q = r = 1, Q_f = 0: X(t) = tanh(t_f − t).
+    t_f = 3.0
+    times = np.linspace(0.0, t_f, 31)
+    stack = rotorbeam.solve_riccati_differential([[0.0]], [[1.0]], [[1.0]], [[1.0]], [[0.0]], t_f, times)
+    assert isinstance(stack, np.ndarray) and stack.shape == (31, 1, 1)
+    assert np.max(np.abs(stack[:, 0, 0] - np.tanh(t_f - times))) <= 1e-12
+    steps = rotorbeam.solve_riccati_differential(0.0, 1.0, 1.0, 1.0, 0.0, t_f, times, method="hamiltonian-steps")
+    assert np.max(np.abs(steps[:, 0, 0] - np.tanh(t_f - times))) <= 1e-12
+
+
+@pytest.mark.parametrize("folder", ["am1", "am5"])
+def test_riccati_differential_long_horizon_is_scipys_care(root, folder):
+    A, B, Q, R = load(root / "bench" / "data" / folder / "riccati_t=0.5.json")
+    X_inf = scipy.linalg.solve_continuous_are(A, B, Q, R)
+    closed_loop = A - B @ np.linalg.solve(R, B.T @ X_inf)
+    sigma = np.min(np.abs(np.linalg.eigvals(closed_loop).real))  # slowest closed-loop rate [1/s]
+    n = A.shape[0]
+    X0 = rotorbeam.solve_riccati_differential(A, B, Q, R, np.zeros((n, n)), 20 / sigma, [0.0])[0]
+    assert np.allclose(X0, X0.T)
+    assert np.linalg.norm(X0 - X_inf) <= 1e-8 * np.linalg.norm(X_inf)
+
+
+def test_riccati_differential_bad_input():
+    with pytest.raises(ValueError, match="horizon"):
+        rotorbeam.solve_riccati_differential(0.0, 1.0, 1.0, 1.0, 0.0, 0.0, [0.0])
+    with pytest.raises(ValueError, match="outside"):
+        rotorbeam.solve_riccati_differential(0.0, 1.0, 1.0, 1.0, 0.0, 1.0, [2.0])
+    with pytest.raises(ValueError, match="positive semidefinite"):
+        rotorbeam.solve_riccati_differential(0.0, 1.0, 1.0, 1.0, -1.0, 1.0, [0.0])
+    with pytest.raises(ValueError, match="method"):
+        rotorbeam.solve_riccati_differential(0.0, 1.0, 1.0, 1.0, 0.0, 1.0, [0.0], method="euler")
+
+
+def test_care_command_horizon_writes_the_trajectory(tmp_path):
+    import os
+    import subprocess
+
+    cli = os.environ.get("ROTORBEAM_CLI")
+    if not cli:
+        pytest.skip("ROTORBEAM_CLI not set")
+    problem = tmp_path / "scalar.json"
+    problem.write_text(json.dumps({"A": [[0]], "B": [[1]], "R": [[1]], "Q": [[1]], "Qf": [[0]]}))
+    out = subprocess.run([cli, "care", str(problem), "--horizon", "2", "--samples", "5"],
+                         capture_output=True, text=True, check=True)
+    result = json.loads(out.stdout)
+    assert result["status"] == "success" and result["horizon"] == 2
+    assert abs(result["X"][0][0] - np.tanh(2.0)) <= 1e-12
+    assert result["times"] == [0, 0.5, 1, 1.5, 2]
+    assert np.allclose(np.array(result["X_t"])[:, 0, 0], np.tanh(2.0 - np.array(result["times"])), atol=1e-12)
+    assert np.allclose(result["X_infinity"], [[1.0]])
