@@ -238,6 +238,28 @@ TEST(RiccatiDifferential, TerminalWeightAtTheCareSolutionStaysThere) {
   for (const MatrixXd& X : result.X) EXPECT_LE(relative_difference(X, care.X), 1e-14);
 }
 
+// The error estimate (D79) is the first-order effect of X∞'s residual: with X∞ perturbed by
+// 1e-8 relative (residual r ≠ 0), the closed form moves by what the estimate says, within
+// second-order terms.
+TEST(RiccatiDifferential, ErrorEstimatePredictsTheEffectOfAPerturbedCareSolution) {
+  const auto p = rotorbeam::read_care_problem(rotorbeam::testing::kCarexDir / "carex_1_5.json");
+  const Eigen::Index n = p.num_states();
+  const rotorbeam::CareResult care = rotorbeam::solve_care(p.A, p.B, p.R, p.Q);
+  ASSERT_TRUE(care.ok());
+  const MatrixXd G = input_weight(p.B, p.R);
+  const MatrixXd Qf = MatrixXd::Zero(n, n);
+  const MatrixXd bump = 1e-8 * care.X.norm() * MatrixXd::Identity(n, n);
+  for (const double horizon : {0.5, 2.0, 8.0}) {
+    const auto exact =
+        rotorbeam::riccati_differential_about(p.A, G, p.Q, Qf, care.X, horizon, {0.0});
+    const auto perturbed =
+        rotorbeam::riccati_differential_about(p.A, G, p.Q, Qf, care.X + bump, horizon, {0.0});
+    const double moved = relative_difference(perturbed.X[0], exact.X[0]);
+    EXPECT_LE(exact.closed_form_error_estimate, 1e-12) << horizon;
+    EXPECT_NEAR(perturbed.closed_form_error_estimate / moved, 1.0, 0.05) << "t_f = " << horizon;
+  }
+}
+
 // --- CAREX problems against an independent integration ---------------------------------------
 
 struct CarexCase {

@@ -12,8 +12,8 @@
 
 namespace rotorbeam::care {
 
-bool closed_loop_gramians(const MatrixXd& closed_loop, const MatrixXd& G, MatrixXd& W, MatrixXd& P,
-                          std::string& why) {
+bool closed_loop_lyapunov(const MatrixXd& closed_loop, const MatrixXd& G, const MatrixXd& r,
+                          MatrixXd& W, MatrixXd& W_error, MatrixXd& Y, std::string& why) {
   const int n = fortran_int(closed_loop.rows());
   // Ā = U T Uᵀ (dgees), then T Y + Y Tᵀ = −Uᵀ G U (SB03MY with op(T) = Tᵀ), W = U Y Uᵀ.
   MatrixXd T = closed_loop;
@@ -49,17 +49,33 @@ bool closed_loop_gramians(const MatrixXd& closed_loop, const MatrixXd& G, Matrix
   }
   W = U * (C / scale) * U.transpose();
   symmetrize(W);
-  // Tᵀ Z + Z T = −I (SB03MY with op(T) = T), P = U Z Uᵀ.
-  MatrixXd Z = -MatrixXd::Identity(n, n);
-  double scale_p = 1;
-  sb03my_("N", &n, T.data(), &n, Z.data(), &n, &scale_p, &info, 1);
-  if (info < 0 || !(scale_p > 0)) {
-    why = format("the Lyapunov solve for P failed (SB03MY info %d)", info);
+  // One step of iterative refinement, W += V with Ā V + V Āᵀ = −(Ā W + W Āᵀ + G) (the
+  // residual in double): W's error is what limits the closed form on stiff problems. The same
+  // step once more gives W_error, the refined W's first-order error (D79).
+  const auto correction = [&](MatrixXd& out) {
+    const MatrixXd residual = closed_loop * W + W * closed_loop.transpose() + G;
+    const MatrixXd UtRU = U.transpose() * residual * U;
+    MatrixXd V = -0.5 * (UtRU + UtRU.transpose());
+    double scale_v = 1;
+    sb03my_("T", &n, T.data(), &n, V.data(), &n, &scale_v, &info, 1);
+    out = U * (V / std::max(scale_v, kEps)) * U.transpose();
+    symmetrize(out);
+  };
+  correction(W_error);
+  W += W_error;
+  correction(W_error);
+  // Tᵀ Z + Z T = −Uᵀ r U (SB03MY with op(T) = T), Y = U Z Uᵀ.
+  const MatrixXd UtrU = U.transpose() * r * U;
+  MatrixXd Z = -0.5 * (UtrU + UtrU.transpose());
+  double scale_y = 1;
+  sb03my_("N", &n, T.data(), &n, Z.data(), &n, &scale_y, &info, 1);
+  if (info < 0 || !(scale_y > 0)) {
+    why = format("the Lyapunov solve for the residual's effect failed (SB03MY info %d)", info);
     return false;
   }
-  P = U * (Z / scale_p) * U.transpose();
-  symmetrize(P);
-  if (!W.allFinite() || !P.allFinite()) {
+  Y = U * (Z / scale_y) * U.transpose();
+  symmetrize(Y);
+  if (!W.allFinite() || !Y.allFinite()) {
     why = "the closed-loop Lyapunov solves gave non-finite entries";
     return false;
   }
@@ -72,13 +88,13 @@ bool closed_form_solution(const MatrixXd& A, const MatrixXd& G, const MatrixXd& 
                           ClosedForm& out, std::string& why) {
   const Index n = A.rows();
   const MatrixXd closed_loop = A - G * X_infinity;
-  MatrixXd W, P;
-  if (!closed_loop_gramians(closed_loop, G, W, P, why)) return false;
+  // X∞'s own residual r: the closed form solves the equation with Q − r; its effect on X(τ)
+  // is, to first order, Y − e^{Āᵀτ} Y e^{Āτ} with Āᵀ Y + Y Ā + r = 0 (docs/model.md (D79)).
+  const MatrixXd r = A.transpose() * X_infinity + X_infinity * A - X_infinity * G * X_infinity + Q;
+  MatrixXd W, W_error, Y;
+  if (!closed_loop_lyapunov(closed_loop, G, r, W, W_error, Y, why)) return false;
   const MatrixXd Delta0 = Qf - X_infinity;  // (D76): Δ(0)
   const MatrixXd identity = MatrixXd::Identity(n, n);
-  // X∞'s own residual: the closed form solves the equation with Q − r(X∞) (docs/model.md §16).
-  const double residual =
-      (A.transpose() * X_infinity + X_infinity * A - X_infinity * G * X_infinity + Q).norm();
   const double rounding = kEps * static_cast<double>(n);
   out.X.assign(backward_times.size(), MatrixXd());
   out.relative_error_estimate = 0;
@@ -109,14 +125,22 @@ bool closed_form_solution(const MatrixXd& A, const MatrixXd& G, const MatrixXd& 
       why = format("the closed form is not finite at τ = %.6g s", tau);
       return false;
     }
-    // First-order error estimate (D79): X∞'s residual carried by the closed loop over τ,
-    // ‖r‖ ‖P − Eᵀ P E‖; rounding in X∞ + Δ, in the LU (κ(M) ‖N‖) and in Γ's difference
-    // (ε ‖W‖ ‖N‖², since δN = M⁻¹ Δ₀ δΓ N and M⁻¹ Δ₀ = N), each through Eᵀ · E.
-    const double e2 = E.squaredNorm();
-    const double n_norm = N.norm();
-    const double carried = residual * (P - E.transpose() * P * E).norm();
-    const double rounded =
-        rounding * (X_infinity.norm() + e2 * n_norm * (1 / rcond + W.norm() * n_norm));
+    // First-order error estimate (D79), entry by entry (so that it does not depend on the
+    // scaling of the states): the residual's effect; rounding in Γ's difference,
+    // |δΓ| ≤ nε (|W| + |E||W||E|ᵀ), carried as Eᵀ N δΓ N E (δN = −M⁻¹ Δ₀ δΓ N, M⁻¹ Δ₀ = N);
+    // in the LU, |δM| ≤ nε (I + |Δ₀||Γ|), carried as Eᵀ M⁻¹ δM N E; in X∞ + Δ.
+    const MatrixXd abs_E = E.cwiseAbs();
+    const MatrixXd abs_NE = (N * E).cwiseAbs();
+    const MatrixXd abs_W = W.cwiseAbs();
+    const MatrixXd gamma_bound = rounding * (abs_W + abs_E * abs_W * abs_E.transpose());
+    const MatrixXd lu_bound = rounding * (identity + Delta0.cwiseAbs() * Gamma.cwiseAbs());
+    const MatrixXd left_lu = (E.transpose() * lu.inverse()).cwiseAbs();
+    const double carried =
+        (Y - E.transpose() * Y * E).norm() +
+        (E.transpose() * N * (W_error - E * W_error * E.transpose()) * N * E).norm();
+    const double rounded = (abs_NE.transpose() * gamma_bound * abs_NE).norm() +
+                           (left_lu * lu_bound * abs_NE).norm() +
+                           rounding * (X_infinity.cwiseAbs() + X.cwiseAbs()).norm();
     const double size = std::max(X.norm(), std::numeric_limits<double>::min());
     out.relative_error_estimate = std::max(out.relative_error_estimate, (carried + rounded) / size);
   }

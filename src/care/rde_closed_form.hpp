@@ -10,11 +10,12 @@
 
 namespace rotorbeam::care {
 
-/// W of Ā W + W Āᵀ + G = 0 and P of Āᵀ P + P Ā + I = 0 for a stable Ā (Bartels–Stewart:
-/// LAPACK dgees once, SLICOT SB03MY twice). False, with `why`, when Ā is not stable to
-/// working precision or a solve fails.
-bool closed_loop_gramians(const MatrixXd& closed_loop, const MatrixXd& G, MatrixXd& W, MatrixXd& P,
-                          std::string& why);
+/// W of Ā W + W Āᵀ + G = 0 with one step of iterative refinement, its first-order error (the
+/// same equation with W's residual in double as right side), and Y of Āᵀ Y + Y Ā + r = 0, for
+/// a stable Ā (Bartels–Stewart: LAPACK dgees once, SLICOT SB03MY four times). False, with `why`,
+/// when Ā is not stable to working precision or a solve fails.
+bool closed_loop_lyapunov(const MatrixXd& closed_loop, const MatrixXd& G, const MatrixXd& r,
+                          MatrixXd& W, MatrixXd& W_error, MatrixXd& Y, std::string& why);
 
 /// X(t_f − τ_k) and the largest estimated relative error over the times.
 struct ClosedForm {
