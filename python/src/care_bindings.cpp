@@ -125,9 +125,9 @@ py::tuple riccati_differential(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
       for (Eigen::Index j = 0; j < n; ++j) values.push_back(X(i, j));
     }
   }
-  py::array_t<double> stack = to_numpy(
-      std::move(values), {static_cast<py::ssize_t>(result.X.size()), static_cast<py::ssize_t>(n),
-                          static_cast<py::ssize_t>(n)});
+  py::array_t<double> stack =
+      to_numpy(std::move(values), {static_cast<py::ssize_t>(result.X.size()),
+                                   static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(n)});
   return py::make_tuple(stack, to_string(result.method));
 }
 

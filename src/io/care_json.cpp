@@ -481,7 +481,8 @@ void write_riccati_differential_result(std::ostream& out, const RiccatiDifferent
   const Index n = result.X.empty() ? result.care.X.rows() : result.X.front().rows();
   out << "{\n  \"status\": \"success\",\n";
   out << "  \"message\": "
-      << (result.message.empty() ? std::string("null") : quoted(std::string_view(result.message))) << ",\n";
+      << (result.message.empty() ? std::string("null") : quoted(std::string_view(result.message)))
+      << ",\n";
   out << "  \"method\": " << quoted(to_string(result.method)) << ",\n";
   figure("horizon", horizon);
   out << "  \"n\": " << n << ",\n";
