@@ -15,15 +15,19 @@
 //    the form of (D76) that never inverts Δ₀, so Q_f = X∞ and rank-deficient differences need
 //    nothing special. Cost per time: one matrix exponential (Eigen's MatrixFunctions:
 //    scaling and squaring with a [13/13] Padé approximant, Higham 2005) and one LU of order n;
-//    X(0) alone is one of each after the CARE solve and two Lyapunov solves with one Schur
-//    form (Bartels–Stewart, LAPACK dgees and SLICOT SB03MY). It carries X∞'s residual and a
-//    cancellation when ‖X∞‖ ≫ ‖X(t)‖; its first-order error estimate (D79) decides, in the
-//    automatic method, whether it is kept.
+//    X(0) alone is one of each after the CARE solve and four triangular Lyapunov solves with
+//    one Schur form (Bartels–Stewart, LAPACK dgees and SLICOT SB03MY: W, one refinement step
+//    of W, and the two terms of the error estimate). It carries X∞'s residual and W's error;
+//    its first-order error estimate (D79) decides, in the automatic method, whether it is
+//    kept.
 //  - Hamiltonian steps (D78): the Davison–Maki propagation with re-initialisation at every
 //    step, X ← (Φ₂₁ + Φ₂₂ X)(Φ₁₁ + Φ₁₂ X)⁻¹ with Φ = e^{H h}, exact up to rounding for any
 //    step h; h is limited so that the Hamiltonian's fastest growth e^{ρh} stays moderate. For
 //    problems without a stabilizing X∞ (not stabilizable, or eigenvalues of the Hamiltonian
-//    on the imaginary axis), and when the closed form's LU is singular to working precision.
+//    on the imaginary axis), when the closed form's LU is singular to working precision, and
+//    when the closed form's estimate is above `closed_form_tolerance` (short horizons of the
+//    badly scaled FD SDRE equations). Known limit: on some stiff SDRE matrices (AM n = 5,
+//    FD N = 11) the steps lose accuracy, 1e-5 to 1e-4 over 1 s (docs/model.md §16).
 //
 // Errors: bad input (sizes, non-finite entries, Q, R, Q_f not symmetric, R not positive
 // definite, Q_f not positive semidefinite, t_f ≤ 0, a time outside [0, t_f]) throws
