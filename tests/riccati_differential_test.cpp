@@ -227,7 +227,7 @@ TEST(RiccatiDifferential, InitialValueTendsToTheCareSolution) {
 }
 
 // Q_f = X∞: X∞ is an equilibrium of the differential equation, so X(t) = X∞ throughout
-// (Δ₀ = 0: the singular difference needs no inverse in (D77)).
+// (Δ₀ = 0: the singular difference needs no inverse in (D78)).
 TEST(RiccatiDifferential, TerminalWeightAtTheCareSolutionStaysThere) {
   const auto p = rotorbeam::read_care_problem(rotorbeam::testing::kCarexDir / "carex_1_1.json");
   const rotorbeam::CareResult care = rotorbeam::solve_care(p.A, p.B, p.R, p.Q);
@@ -238,7 +238,7 @@ TEST(RiccatiDifferential, TerminalWeightAtTheCareSolutionStaysThere) {
   for (const MatrixXd& X : result.X) EXPECT_LE(relative_difference(X, care.X), 1e-14);
 }
 
-// The error estimate (D79) is the first-order effect of X∞'s residual: with X∞ perturbed by
+// The error estimate (D80) is the first-order effect of X∞'s residual: with X∞ perturbed by
 // 1e-8 relative (residual r ≠ 0), the closed form moves by what the estimate says, within
 // second-order terms.
 TEST(RiccatiDifferential, ErrorEstimatePredictsTheEffectOfAPerturbedCareSolution) {
@@ -396,7 +396,7 @@ TEST(RiccatiDifferential, BadInputIsRefusedWithTheReason) {
 // --- The FD N = 21 SDRE problem -------------------------------------------------------
 
 // The controller's Riccati problem at FD N = 21 (bench/data/fd21, ‖X∞‖ ≈ 2e15, residual-limited):
-// over a short horizon X(t) is far below X∞ and the closed form's estimate (D79) is large, so
+// over a short horizon X(t) is far below X∞ and the closed form's estimate (D80) is large, so
 // the automatic method takes Hamiltonian steps; those agree with themselves at a quarter of
 // the step.
 TEST(RiccatiDifferential, FiniteDifferenceSdreProblemTakesHamiltonianSteps) {

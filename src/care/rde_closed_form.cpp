@@ -51,7 +51,7 @@ bool closed_loop_lyapunov(const MatrixXd& closed_loop, const MatrixXd& G, const 
   symmetrize(W);
   // One step of iterative refinement, W += V with Ā V + V Āᵀ = −(Ā W + W Āᵀ + G) (the
   // residual in double): W's error is what limits the closed form on stiff problems. The same
-  // step once more gives W_error, the refined W's first-order error (D79).
+  // step once more gives W_error, the refined W's first-order error (D80).
   const auto correction = [&](MatrixXd& out) {
     const MatrixXd residual = closed_loop * W + W * closed_loop.transpose() + G;
     const MatrixXd UtRU = U.transpose() * residual * U;
@@ -89,11 +89,11 @@ bool closed_form_solution(const MatrixXd& A, const MatrixXd& G, const MatrixXd& 
   const Index n = A.rows();
   const MatrixXd closed_loop = A - G * X_infinity;
   // X∞'s own residual r: the closed form solves the equation with Q − r; its effect on X(τ)
-  // is, to first order, Y − e^{Āᵀτ} Y e^{Āτ} with Āᵀ Y + Y Ā + r = 0 (docs/model.md (D79)).
+  // is, to first order, Y − e^{Āᵀτ} Y e^{Āτ} with Āᵀ Y + Y Ā + r = 0 (docs/model.md (D80)).
   const MatrixXd r = A.transpose() * X_infinity + X_infinity * A - X_infinity * G * X_infinity + Q;
   MatrixXd W, W_error, Y;
   if (!closed_loop_lyapunov(closed_loop, G, r, W, W_error, Y, why)) return false;
-  const MatrixXd Delta0 = Qf - X_infinity;  // (D76): Δ(0)
+  const MatrixXd Delta0 = Qf - X_infinity;  // (D77): Δ(0)
   const MatrixXd identity = MatrixXd::Identity(n, n);
   const double rounding = kEps * static_cast<double>(n);
   out.X.assign(backward_times.size(), MatrixXd());
@@ -107,7 +107,7 @@ bool closed_form_solution(const MatrixXd& A, const MatrixXd& G, const MatrixXd& 
     const MatrixXd E = (closed_loop * tau).exp();  // e^{Āτ}, decaying
     MatrixXd Gamma = W - E * W * E.transpose();    // ∫₀^τ e^{Ās} G e^{Āᵀs} ds ⪰ 0
     symmetrize(Gamma);
-    // (D77): (I + Δ₀ Γ)⁻¹ Δ₀, the form of (D76) that never inverts Δ₀. I + Δ₀ Γ(τ) is the
+    // (D78): (I + Δ₀ Γ)⁻¹ Δ₀, the form of (D77) that never inverts Δ₀. I + Δ₀ Γ(τ) is the
     // U block of the Hamiltonian flow, regular wherever X(t_f − τ) exists.
     const Eigen::PartialPivLU<MatrixXd> lu(identity + Delta0 * Gamma);
     const double rcond = lu.rcond();
@@ -125,7 +125,7 @@ bool closed_form_solution(const MatrixXd& A, const MatrixXd& G, const MatrixXd& 
       why = format("the closed form is not finite at τ = %.6g s", tau);
       return false;
     }
-    // First-order error estimate (D79), entry by entry (so that it does not depend on the
+    // First-order error estimate (D80), entry by entry (so that it does not depend on the
     // scaling of the states): the residual's effect; rounding in Γ's difference,
     // |δΓ| ≤ nε (|W| + |E||W||E|ᵀ), carried as Eᵀ N δΓ N E (δN = −M⁻¹ Δ₀ δΓ N, M⁻¹ Δ₀ = N);
     // in the LU, |δM| ≤ nε (I + |Δ₀||Γ|), carried as Eᵀ M⁻¹ δM N E; in X∞ + Δ.

@@ -1,6 +1,6 @@
 #pragma once
 // The Riccati differential equation by Hamiltonian steps (Davison–Maki with re-initialisation,
-// docs/model.md (D78)): needs no stabilizing CARE solution. Private to src/care/.
+// docs/model.md (D79)): needs no stabilizing CARE solution. Private to src/care/.
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // The Riccati differential equation of the finite-horizon LQ problem (docs/model.md §16,
-// (D75)–(D78)): over a horizon t_f [s], the gain K(t) = R⁻¹ Bᵀ X(t) with
+// (D76)–(D80)): over a horizon t_f [s], the gain K(t) = R⁻¹ Bᵀ X(t) with
 //
 //     −Ẋ = Aᵀ X + X A − X G X + Q,     X(t_f) = Q_f,     G = B R⁻¹ Bᵀ,
 //
@@ -9,18 +9,18 @@
 // stabilizing solution X∞ of the algebraic equation (riccati.hpp).
 //
 // Methods (RiccatiDifferentialMethod; why these two: docs/model.md §16)
-//  - closed form about X∞ (D76)–(D77): with the closed loop Ā = A − G X∞ and W solving
+//  - closed form about X∞ (D77)–(D78): with the closed loop Ā = A − G X∞ and W solving
 //    Ā W + W Āᵀ + G = 0, the difference Δ(τ) = X(t_f − τ) − X∞ is
 //        Δ(τ) = e^{Āᵀτ} (I + Δ₀ Γ(τ))⁻¹ Δ₀ e^{Āτ},   Γ(τ) = W − e^{Āτ} W e^{Āᵀτ},  Δ₀ = Q_f − X∞,
-//    the form of (D76) that never inverts Δ₀, so Q_f = X∞ and rank-deficient differences need
+//    the form of (D77) that never inverts Δ₀, so Q_f = X∞ and rank-deficient differences need
 //    nothing special. Cost per time: one matrix exponential (Eigen's MatrixFunctions:
 //    scaling and squaring with a [13/13] Padé approximant, Higham 2005) and one LU of order n;
 //    X(0) alone is one of each after the CARE solve and four triangular Lyapunov solves with
 //    one Schur form (Bartels–Stewart, LAPACK dgees and SLICOT SB03MY: W, one refinement step
 //    of W, and the two terms of the error estimate). It carries X∞'s residual and W's error;
-//    its first-order error estimate (D79) decides, in the automatic method, whether it is
+//    its first-order error estimate (D80) decides, in the automatic method, whether it is
 //    kept.
-//  - Hamiltonian steps (D78): the Davison–Maki propagation with re-initialisation at every
+//  - Hamiltonian steps (D79): the Davison–Maki propagation with re-initialisation at every
 //    step, X ← (Φ₂₁ + Φ₂₂ X)(Φ₁₁ + Φ₁₂ X)⁻¹ with Φ = e^{H h}, exact up to rounding for any
 //    step h; h is limited so that the Hamiltonian's fastest growth e^{ρh} stays moderate. For
 //    problems without a stabilizing X∞ (not stabilizable, or eigenvalues of the Hamiltonian
@@ -54,8 +54,8 @@ namespace rotorbeam {
 /// How X(t) is computed.
 enum class RiccatiDifferentialMethod {
   automatic,    ///< closed form when X∞ exists and its LU is regular, else Hamiltonian steps
-  closed_form,  ///< closed form about X∞ (D76)–(D77); RunError when there is no X∞
-  hamiltonian_steps,  ///< Davison–Maki steps with re-initialisation (D78)
+  closed_form,  ///< closed form about X∞ (D77)–(D78); RunError when there is no X∞
+  hamiltonian_steps,  ///< Davison–Maki steps with re-initialisation (D79)
 };
 
 const char* to_string(RiccatiDifferentialMethod method);
@@ -70,7 +70,7 @@ struct RiccatiDifferentialOptions {
   /// [-] closed form: below this reciprocal condition number of I + Δ₀ Γ(τ) the automatic
   /// method switches to Hamiltonian steps (the forced closed form throws RunError)
   double min_rcond = 1e-12;
-  /// [-] automatic method: the closed form is kept when its estimated relative error (D79) is
+  /// [-] automatic method: the closed form is kept when its estimated relative error (D80) is
   /// at most this at every requested time, else Hamiltonian steps. The estimate grows with
   /// X∞'s residual and with the cancellation in X∞ + Δ when ‖X∞‖ ≫ ‖X(t)‖ (short horizons of
   /// badly scaled problems such as the FD SDRE equations).
@@ -90,7 +90,7 @@ struct RiccatiDifferentialResult {
   CareResult care;            ///< the X∞ solve (status none-computed when it was not tried)
   bool care_tried = false;    ///< whether `care` holds a solve
   int hamiltonian_steps = 0;  ///< Davison–Maki steps taken (0 for the closed form)
-  /// [-] closed form: the largest estimated relative error ‖δX‖_F / ‖X‖_F over the times (D79),
+  /// [-] closed form: the largest estimated relative error ‖δX‖_F / ‖X‖_F over the times (D80),
   /// also when the automatic method then took Hamiltonian steps; NaN when not computed
   double closed_form_error_estimate = std::numeric_limits<double>::quiet_NaN();
   double seconds = 0;  ///< [s] wall-clock time of the call
