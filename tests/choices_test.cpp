@@ -32,7 +32,7 @@ TEST(Choices, NamesAreTheStringsOfFilesAndMessages) {
   EXPECT_EQ(names(kDiscretizationMethods), (Names{"finite-difference", "assumed-modes"}));
   EXPECT_EQ(names(kAerodynamicsKinds), (Names{"flat-plate", "blade-element"}));
   EXPECT_EQ(names(kIntegratorKinds), (Names{"rk4"}));
-  EXPECT_EQ(names(kControlModes), (Names{"open-loop", "sdre"}));
+  EXPECT_EQ(names(kControlModes), (Names{"open-loop", "sdre", "pd"}));
   EXPECT_EQ(names(kControlInputs), (Names{"torque", "force+torque"}));
   EXPECT_EQ(names(kBeamWeightings), (Names{"per-coordinate", "integral"}));
   EXPECT_EQ(names(kSdcMethods), (Names{"secant", "jacobian"}));
@@ -51,9 +51,14 @@ TEST(Choices, DefaultsAreThoseOfTheStrings) {
   EXPECT_EQ(control.sdc, SdcMethod::secant);
   EXPECT_EQ(control.riccati, RiccatiUpdate::newton);
   EXPECT_FALSE(control.model.method.has_value());  // the plant's
+  // The physical rotor, as a configuration's defaults (tests/config_test.cpp compares all).
   const DiscretizationOptions discretization;
   EXPECT_EQ(discretization.method, DiscretizationMethod::finite_difference);
-  EXPECT_EQ(discretization.aerodynamics, AerodynamicsKind::flat_plate);
+  EXPECT_EQ(discretization.aerodynamics, AerodynamicsKind::blade_element);
+  EXPECT_EQ(discretization.blade_element.inflow, InflowKind::bem);
+  ASSERT_NE(discretization.polar, nullptr);
+  EXPECT_EQ(discretization.polar->name(), "linear");
+  EXPECT_TRUE(Parameters{}.centrifugal_stiffening);
   EXPECT_EQ(TimeOptions{}.integrator, IntegratorKind::rk4);
   EXPECT_EQ(SimulationSummary{}.status, SimulationStatus::ok);
 }
