@@ -5,7 +5,8 @@ include(GoogleTest)
 # tests/data/carex) and the built command-line tool at ROTORBEAM_CLI (end-to-end tests).
 
 # Tests of the Riccati solver link only it and its JSON reader: it stands alone.
-set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test)
+set(RICCATI_TESTS riccati_test carex_test care_problem_test riccati_hard_test
+  riccati_differential_test)
 
 # Each tier's per-test time-out [s] in Release: a unit test that needs a minute has become
 # something else. The sanitizers run the code several times slower: there they are scaled.

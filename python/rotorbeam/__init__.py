@@ -30,7 +30,8 @@ else:
     from ._control import STATE_NAMES, PdController, SdreController, Simulation
     from ._errors import ConfigError, RiccatiError, RunError
     from ._results import TIMESERIES_COLUMNS, RiccatiProblem, RunResult
-    from ._riccati import CareResult, care, care_relative_residual, solve_continuous_are
+    from ._riccati import (CareResult, care, care_relative_residual, solve_continuous_are,
+                           solve_riccati_differential)
     from ._run import run
 
 _PURE_PYTHON_MODULES = ("plot", "report", "sweep")
@@ -40,7 +41,7 @@ __all__ = [
     "run", "RunResult", "RiccatiProblem", "TIMESERIES_COLUMNS",
     "modes", "campbell", "linearize", "hover", "Modes", "CampbellDiagram", "Linearization",
     "HoverPerformance",
-    "care", "solve_continuous_are", "care_relative_residual", "CareResult",
+    "care", "solve_continuous_are", "care_relative_residual", "CareResult", "solve_riccati_differential",
     "Simulation", "SdreController", "PdController", "STATE_NAMES", *_PURE_PYTHON_MODULES,
 ]
 
