@@ -35,6 +35,9 @@ find_package(Threads REQUIRED)
 find_library(LAPACKE_LIBRARY NAMES lapacke REQUIRED)
 
 find_package(fmt REQUIRED)
+# The adaptive (ARKODE ERKStep) and implicit (CVODE BDF, dense LU) time integrators.
+set(ROTORBEAM_SUNDIALS_COMPONENTS arkode cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS ${ROTORBEAM_SUNDIALS_COMPONENTS})
 
 # --- Modules: one static library per folder of src/ and include/rotorbeam/ -----------------
 # Dependencies point one way: study → config, io → simulation, analysis → control → model, care.
@@ -76,9 +79,12 @@ set_source_files_properties(src/model/blade_element_grid.cpp src/model/bemt_batc
 rotorbeam_module(control control)
 target_link_libraries(rotorbeam_control PUBLIC rotorbeam_model rotorbeam_care PRIVATE fmt::fmt)
 
-# simulation: integrators, the time loop, response metrics.
+# simulation: integrators, the time loop, response metrics. SUNDIALS stays behind
+# src/simulation/ (no SUNDIALS type in a public header).
 rotorbeam_module(simulation simulation)
-target_link_libraries(rotorbeam_simulation PUBLIC rotorbeam_control rotorbeam_model PRIVATE fmt::fmt)
+target_link_libraries(rotorbeam_simulation PUBLIC rotorbeam_control rotorbeam_model PRIVATE fmt::fmt
+  SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 # analysis: the linear analyses of the rotor: frequencies at speed, Campbell diagram,
 # linearization about trim with the SDRE gain.
@@ -171,7 +177,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/rotorbeamConfig.cmake
   "include(CMakeFindDependencyMacro)\n"
   "find_dependency(Eigen3 3.4 NO_MODULE)\nfind_dependency(nlohmann_json 3.10)\n"
   "find_dependency(tomlplusplus)\nfind_dependency(fmt)\nfind_dependency(Threads)\n"
-  "find_dependency(LAPACK)\n"
+  "find_dependency(LAPACK)\nfind_dependency(SUNDIALS 6 COMPONENTS ${ROTORBEAM_SUNDIALS_COMPONENTS})\n"
   "include(\${CMAKE_CURRENT_LIST_DIR}/rotorbeamTargets.cmake)\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rotorbeamConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/rotorbeamConfigVersion.cmake

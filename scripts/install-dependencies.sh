@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev    # configuration files
   libcli11-dev           # command line
   libfmt-dev             # number formatting in messages
+  libsundials-dev        # adaptive (ARKODE) and implicit (CVODE) time integrators
   libgtest-dev libbenchmark-dev  # tests and benchmarks
   python3 python3-numpy python3-matplotlib  # figures of the paper study
   pybind11-dev python3-dev                   # the Python extension (python/)

@@ -364,6 +364,13 @@ void validate(Draft& draft) {
                            " is never parsed");
   }
   config.control.validate();
+  if (time.error_controlled() && config.control.mode != ControlMode::open_loop &&
+      config.control.rate_hz == 0.0) {
+    throw InputError(std::string("control.rate_hz = 0: time.integrator = \"") +
+                     to_string(time.integrator) +
+                     "\" in closed loop needs a sampled controller, held between samples; give "
+                     "control.rate_hz > 0 [Hz] (or use time.integrator = \"rk4\")");
+  }
   const InitialConditions& initial = config.initial;
   require_finite("initial.height", initial.height, "m");
   require_finite("initial.climb_rate", initial.climb_rate, "m/s");

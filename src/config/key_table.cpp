@@ -369,15 +369,24 @@ const std::vector<KeyEntry>& key_table() {
                        }));
     // [time]
     t.push_back(number({"time.end", "s", "1.0", "simulated duration"}, ROTORBEAM_OPTION(time.end)));
-    t.push_back(
-        number({"time.step", "s", "0.0",
-                "integration step; 0 = automatic: half the RK4 stability bound, at most 1 ms"},
-               ROTORBEAM_OPTION(time.step)));
+    t.push_back(number(
+        {"time.step", "s", "0.0",
+         "rk4's integration step; 0 = automatic: half the RK4 stability bound, at most 1 ms"},
+        ROTORBEAM_OPTION(time.step)));
     t.push_back(number({"time.output_interval", "s", "0.0",
                         "time between output rows; 0 = 1 ms (or the step if longer)"},
                        ROTORBEAM_OPTION(time.output_interval)));
-    t.push_back(choice({"time.integrator", "", "\"rk4\"", "the time integrator"},
+    t.push_back(choice({"time.integrator", "", "\"rk4\"",
+                        "the time integrator: RK4 at a fixed step, or error-controlled (an "
+                        "explicit 5(4) pair or BDF; docs/integrators.md)"},
                        ROTORBEAM_OPTION(time.integrator), kIntegratorKinds));
+    t.push_back(number({"time.rtol", "", "1e-6",
+                        "relative local error tolerance of adaptive and implicit, in (0, 1)"},
+                       ROTORBEAM_OPTION(time.rtol)));
+    t.push_back(number({"time.atol", "", "1e-9",
+                        "absolute local error tolerance of adaptive and implicit, in (0, 1), "
+                        "in each state's unit"},
+                       ROTORBEAM_OPTION(time.atol)));
     // [limits]
     t.push_back(writes(number({"limits.tip_deflection", "m", "0.0",
                                "a run stops when |v(L)| passes it; 0 = the beam length"},

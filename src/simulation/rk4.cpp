@@ -3,6 +3,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "rotorbeam/errors.hpp"
+
 namespace rotorbeam {
 
 double Integrator::max_stable_step() const {
@@ -38,6 +40,11 @@ std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, const Dynamics&
   switch (kind) {
     case IntegratorKind::rk4:
       return std::make_unique<RungeKutta4>(dynamics);
+    case IntegratorKind::adaptive:
+    case IntegratorKind::implicit:
+      throw InputError(std::string("time.integrator = \"") + to_string(kind) +
+                       "\": only \"rk4\" steps at a fixed step here (this caller steps the "
+                       "model itself); use \"rk4\"");
   }
   throw std::invalid_argument("make_integrator: not an IntegratorKind");
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/format.hpp"
+#include "error_controlled_integrator.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
@@ -49,6 +50,20 @@ void TimeOptions::validate() const {
                      format_seconds(step) + " = " + format_number(end / step) +
                      " steps: more than the " + format_number(kMaxSteps) +
                      " a run may take; use a longer step (0 = automatic) or a shorter time.end");
+  }
+  if (error_controlled()) {
+    for (const auto& [key, value] : {std::pair{"time.rtol", rtol}, std::pair{"time.atol", atol}}) {
+      if (!(value > 0.0 && value < 1.0)) {
+        throw InputError(std::string(key) + " = " + format_number(value) +
+                         ": must be a tolerance in (0, 1), e.g. 1e-6 [-]");
+      }
+    }
+    if (step != 0.0) {
+      throw InputError("time.step = " + format_seconds(step) + ": time.integrator = \"" +
+                       to_string(integrator) +
+                       "\" chooses its own steps from time.rtol and time.atol; remove time.step "
+                       "(or use time.integrator = \"rk4\")");
+    }
   }
   if (output_interval > end) {
     throw InputError("time.output_interval = " + format_seconds(output_interval) +
@@ -110,9 +125,35 @@ ResolvedTiming resolve_timing(const Dynamics& dynamics, const Integrator& integr
   return timing;
 }
 
+ResolvedTiming resolve_timing(const Dynamics& dynamics, const TimeOptions& options) {
+  if (!options.error_controlled()) {
+    const std::unique_ptr<Integrator> integrator = make_integrator(options.integrator, dynamics);
+    return resolve_timing(dynamics, *integrator, options);
+  }
+  options.validate();
+  ResolvedTiming timing;
+  timing.max_stable_step = RungeKutta4(dynamics).max_stable_step();  // for the summary
+  const double interval = options.output_interval == 0.0 ? 1e-3 : options.output_interval;
+  timing.output_interval = std::min(interval, options.end);
+  return timing;
+}
+
+void check_sampled_control(const TimeOptions& options, const Controller& controller) {
+  if (options.error_controlled() && controller.update_period() == 0.0 &&
+      controller.name() != to_string(ControlMode::open_loop)) {
+    throw InputError(std::string("control.rate_hz = 0: time.integrator = \"") +
+                     to_string(options.integrator) +
+                     "\" in closed loop needs a sampled controller, held between samples; "
+                     "give control.rate_hz > 0 [Hz] (or use time.integrator = \"rk4\")");
+  }
+}
+
 SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
                            const Eigen::Ref<const Eigen::VectorXd>& initial_state,
                            const SimulationOptions& options, Recorder& recorder) {
+  if (options.time.error_controlled()) {
+    return simulate_error_controlled(dynamics, controller, initial_state, options, recorder);
+  }
   const auto wall_start = std::chrono::steady_clock::now();
   // The integrator owns the workspace of the dynamics' evaluations: allocated here, once.
   std::unique_ptr<Integrator> integrator = make_integrator(options.time.integrator, dynamics);
@@ -213,6 +254,8 @@ SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
   }
   summary.steps_taken = std::min(i, summary.timing.num_steps);
   summary.end_time = summary.steps_taken * step;
+  summary.integrator.steps = summary.steps_taken;
+  summary.integrator.rhs_evaluations = 4 * summary.steps_taken;  // four stages a step
   summary.final_state = state;
   summary.final_input = input;
   summary.wall_time =

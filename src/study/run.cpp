@@ -39,8 +39,7 @@ std::unique_ptr<Controller> make_controller(const RunConfig& config, const Dynam
 void check_runnable(const RunConfig& config) {
   const std::unique_ptr<HubBeamSystem> plant =
       make_discretization(config.parameters, config.discretization);
-  const std::unique_ptr<Integrator> integrator = make_integrator(config.time.integrator, *plant);
-  resolve_timing(*plant, *integrator, config.time);
+  resolve_timing(*plant, config.time);
 }
 
 std::vector<std::string> run_output_names(const std::string& prefix) {
@@ -58,9 +57,8 @@ RunOutcome run_case(const RunConfig& config, const std::filesystem::path& direct
     const std::unique_ptr<Controller> controller = make_controller(config, *plant, directory);
     {
       // Validate the step before any file is created.
-      const std::unique_ptr<Integrator> integrator =
-          make_integrator(config.time.integrator, *plant);
-      resolve_timing(*plant, *integrator, config.time);
+      resolve_timing(*plant, config.time);
+      check_sampled_control(config.time, *controller);
     }
     std::optional<CsvRecorder> files;
     NullRecorder no_files;
@@ -147,6 +145,13 @@ RunOutcome run_case(const RunConfig& config, const Dynamics& plant_dynamics,
       {"end_time", sim.end_time},
       {"wall_time", sim.wall_time},
       {"real_time_factor", sim.wall_time > 0 ? sim.end_time / sim.wall_time : 0.0}};
+  summary["integrator"] = {{"name", to_string(config.time.integrator)},
+                           {"steps", sim.integrator.steps},
+                           {"rejected_steps", sim.integrator.rejected_steps},
+                           {"rhs_evaluations", sim.integrator.rhs_evaluations},
+                           {"jacobian_evaluations", sim.integrator.jacobian_evaluations},
+                           {"rtol", config.time.rtol},
+                           {"atol", config.time.atol}};
   summary["steps"] = sim.steps_taken;
   summary["wall_time"] = sim.wall_time;
   summary["initial_state"] =

@@ -11,17 +11,25 @@
 
 namespace rotorbeam {
 
-/// The time integrators there are (time.integrator in the configuration).
-enum class IntegratorKind { rk4 };
+/// The time integrators there are (time.integrator in the configuration; docs/integrators.md):
+/// classical RK4 at a fixed step; an embedded explicit Runge–Kutta pair with error control
+/// (SUNDIALS ARKODE ERKStep, Dormand–Prince 5(4)); variable-order BDF with Newton iterations on
+/// the analytic Jacobian (SUNDIALS CVODE).
+enum class IntegratorKind { rk4, adaptive, implicit };
 
 /// Every IntegratorKind, in the order messages list them.
-inline constexpr std::array kIntegratorKinds{IntegratorKind::rk4};
+inline constexpr std::array kIntegratorKinds{IntegratorKind::rk4, IntegratorKind::adaptive,
+                                             IntegratorKind::implicit};
 
-/// "rk4": the name in configurations, messages and files.
+/// "rk4" | "adaptive" | "implicit": the name in configurations, messages and files.
 constexpr const char* to_string(IntegratorKind kind) {
   switch (kind) {
     case IntegratorKind::rk4:
       return "rk4";
+    case IntegratorKind::adaptive:
+      return "adaptive";
+    case IntegratorKind::implicit:
+      return "implicit";
   }
   return "?";
 }
@@ -78,7 +86,8 @@ class RungeKutta4 final : public Integrator {
   std::unique_ptr<DynamicsWorkspace> workspace_;
 };
 
-/// An integrator of that kind for `dynamics`.
+/// A fixed-step integrator of that kind for `dynamics`: rk4 only (the error-controlled ones
+/// choose their own steps and live behind simulate(); InputError naming time.integrator).
 std::unique_ptr<Integrator> make_integrator(IntegratorKind kind, const Dynamics& dynamics);
 
 }  // namespace rotorbeam

@@ -23,12 +23,21 @@ struct TimeOptions {
   double step = 0.0;             ///< integration step [s]; 0 = automatic (see resolve_timing)
   double output_interval = 0.0;  ///< time between output rows [s]; 0 = 1 ms (or the step if longer)
   IntegratorKind integrator = IntegratorKind::rk4;
+  /// Relative and absolute local error tolerances of the adaptive and implicit integrators
+  /// (unused by rk4). atol is one number for every state component, in its own unit
+  /// (m, m/s, rad, rad/s, beam coordinates) [-].
+  double rtol = 1e-6;
+  double atol = 1e-9;
   /// InputError naming the key: each value in its range, end / step ≤ kMaxSteps for a given
-  /// step, output_interval ≤ end.
+  /// step, output_interval ≤ end, tolerances in (0, 1), no time.step with an integrator that
+  /// chooses its own.
   void validate() const;
+  /// Whether the integrator chooses its own steps (adaptive, implicit).
+  bool error_controlled() const { return integrator != IntegratorKind::rk4; }
 };
 
-/// The step and output interval actually used.
+/// The step and output interval actually used. For the error-controlled integrators step and
+/// num_steps are 0 (they choose their own steps) and steps_per_output is unused.
 struct ResolvedTiming {
   double step = 0.0;  ///< [s], divides `end` exactly
   long num_steps = 0;
@@ -45,6 +54,13 @@ struct ResolvedTiming {
 /// (std::invalid_argument otherwise).
 ResolvedTiming resolve_timing(const Dynamics& dynamics, const Integrator& integrator,
                               const TimeOptions& options);
+/// The same for any time.integrator: for rk4 as above; for the error-controlled ones the
+/// output interval (0 = 1 ms, at most `end`) and the RK4 bound for the summary.
+ResolvedTiming resolve_timing(const Dynamics& dynamics, const TimeOptions& options);
+
+/// InputError naming control.rate_hz: an error-controlled integrator in closed loop needs a
+/// sampled controller (update_period() > 0), held between samples (docs/integrators.md).
+void check_sampled_control(const TimeOptions& options, const Controller& controller);
 
 /// Receives the output rows. Implementations flush what they write, so a run that stops
 /// keeps every row written before.
@@ -97,6 +113,14 @@ constexpr const char* to_string(SimulationStatus status) {
   return "?";
 }
 
+/// Counters of the time integrator (summary.json "integrator").
+struct IntegratorStatistics {
+  long steps = 0;                 ///< steps taken
+  long rejected_steps = 0;        ///< error-test failures (0 for rk4)
+  long rhs_evaluations = 0;       ///< evaluations of ẋ = f(x, u)
+  long jacobian_evaluations = 0;  ///< evaluations of ∂f/∂x (implicit only)
+};
+
 struct SimulationSummary {
   SimulationStatus status = SimulationStatus::ok;
   std::string message;  ///< what went wrong, with the time; empty if ok
@@ -104,6 +128,7 @@ struct SimulationSummary {
   double end_time = 0.0;  ///< time reached [s]
   long steps_taken = 0;
   long controller_updates = 0;
+  IntegratorStatistics integrator;
   double wall_time = 0.0;               ///< [s]
   double max_abs_tip_deflection = 0.0;  ///< max |v(L, t)| over the steps [m]
   Eigen::VectorXd final_state;
