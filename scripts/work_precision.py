@@ -10,6 +10,7 @@ wall time each integrator needs for a relative tip-deflection error of 1e-6 (int
 log-log between the runs that bracket it).
 
     /usr/bin/python3 scripts/work_precision.py BUILD_DIR OUT_DIR [--cases fd21,fd81,am3,fd201]
+        [--tolerances 1e-4,1e-6,...] [--fractions 0.9,0.45,...]
 """
 import argparse
 import csv
@@ -62,7 +63,12 @@ def main():
     parser.add_argument("build")
     parser.add_argument("out")
     parser.add_argument("--cases", default="fd21,fd81,am3")
+    parser.add_argument("--tolerances", default=",".join(map(str, TOLERANCES)))
+    parser.add_argument("--fractions", default=",".join(map(str, RK4_FRACTIONS)),
+                        help="rk4 steps as fractions of its stability bound")
     args = parser.parse_args()
+    tolerances = [float(t) for t in args.tolerances.split(",")]
+    fractions = [float(f) for f in args.fractions.split(",")]
     tool = Path(args.build) / "rotorbeam"
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -72,10 +78,10 @@ def main():
                                              "time.atol=1e-14"])
         bound = reference["bound"]
         runs = [("rk4", f"step={f:g}xbound", ["time.integrator=rk4", f"time.step={f * bound!r}"])
-                for f in RK4_FRACTIONS]
+                for f in fractions]
         for kind in ("adaptive", "implicit"):
             runs += [(kind, f"rtol={tol:g}", [f"time.integrator={kind}", f"time.rtol={tol!r}",
-                                              f"time.atol={tol * 1e-3!r}"]) for tol in TOLERANCES]
+                                              f"time.atol={tol * 1e-3!r}"]) for tol in tolerances]
         for kind, setting, settings in runs:
             result = run(tool, CASES[case] + settings)
             row = {"case": case, "integrator": kind, "setting": setting,

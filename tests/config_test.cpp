@@ -119,8 +119,10 @@ const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_value
       {"initial.tip_deflection", {"-0.05", -0.05}},
       {"limits.tip_deflection", {"0.5", 0.5}},
       {"time.end", {"2", 2.0}},
+      {"time.atol", {"1e-10", 1e-10}},
       {"time.integrator", {"rk4", "rk4"}},
       {"time.output_interval", {"0.002", 0.002}},
+      {"time.rtol", {"1e-8", 1e-8}},
       {"time.step", {"1e-4", 1e-4}},
   };
   return values;
@@ -518,6 +520,12 @@ TEST(Config, TimeRelations) {
                {"time.output_interval = 2 s", "time.end = 1 s"});
   expect_error("", {"time.end=1e6", "time.step=1e-6"}, {"time.end / time.step", "1e+12 steps"});
   expect_error("", {"time.integrator=euler"}, {"time.integrator = \"euler\"", "\"rk4\""});
+  // The tolerances of the error-controlled integrators (docs/integrators.md).
+  expect_error("", {"time.integrator=implicit", "time.rtol=0"}, {"time.rtol = 0", "(0, 1)"});
+  expect_error("", {"time.integrator=adaptive", "time.atol=1"}, {"time.atol = 1", "(0, 1)"});
+  expect_error("", {"time.integrator=adaptive", "time.step=1e-5"},
+               {"time.step = 1e-05 s", "chooses its own steps"});
+  EXPECT_EQ(input_error("", {"time.integrator=implicit", "time.rtol=1e-8"}), "");
   EXPECT_EQ(input_error("", {"time.end=1", "time.output_interval=1"}), "");
 }
 
