@@ -253,6 +253,21 @@ const std::map<std::string, Generator>& generators() {
     g["time.output_interval"] = [](Random& r, const Values& v, const Shape&) {
       return number_text(r.chance(0.7) ? 0.0 : r.uniform(0.0, as_number(v, "time.end")));
     };
+    g["time.integrator"] = [](Random& r, const Values& v, const Shape& s) {
+      // The error-controlled integrators refuse a time.step and, in closed loop, need a rate
+      // (docs/integrators.md); their dense LU (implicit) stays small on a small mesh.
+      const bool allowed = as_number(v, "time.step") == 0.0 &&
+                           (!s.sdre || as_number(v, "control.rate_hz") > 0.0) &&
+                           as_number(v, "discretization.nodes") <= 31;
+      if (!allowed || r.chance(0.6)) return quoted("rk4");
+      return quoted(r.chance(0.5) ? "adaptive" : "implicit");
+    };
+    g["time.rtol"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(r.log_uniform(1e-9, 1e-3));
+    };
+    g["time.atol"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(r.log_uniform(1e-12, 1e-6));
+    };
     g["limits.tip_deflection"] = [](Random& r, const Values& v, const Shape&) {
       const double length = as_number(v, "beam.length");
       double tip = 0.0630;  // the default's bound
