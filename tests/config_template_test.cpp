@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/config/config.hpp"
 #include "rotorbeam/errors.hpp"
 #include "test_support.hpp"

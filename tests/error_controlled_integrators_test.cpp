@@ -168,8 +168,13 @@ struct Finals final : Recorder {
   }
 };
 
+// The paper's flat-plate model (its closed-form checks are on it), FD N = 11 or AM n = 3.
 std::unique_ptr<HubBeamSystem> rotor(DiscretizationMethod method, const Parameters& p) {
-  return make_discretization(p, {.method = method, .nodes = 11, .modes = 3});
+  DiscretizationOptions options = testing::paper_discretization();
+  options.method = method;
+  options.nodes = 11;
+  options.modes = 3;
+  return make_discretization(p, options);
 }
 
 SimulationSummary run(const Dynamics& system, const Eigen::VectorXd& x0, TimeOptions time,
@@ -218,7 +223,7 @@ double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 class Rotors : public ::testing::TestWithParam<DiscretizationMethod> {};
 
 TEST_P(Rotors, AdaptiveAndImplicitAgreeWithFineRk4OpenLoop) {
-  const Parameters p;  // with air (flat plate) and the example's spin-up torque
+  const Parameters p = testing::paper_parameters();  // with air (flat plate), the spin-up torque
   const auto system = rotor(GetParam(), p);
   const Eigen::VectorXd x0 = initial_state(*system, InitialConditions{});
   ConstantInput spin_up(0.0, 0.5);
@@ -245,7 +250,7 @@ TEST_P(Rotors, AdaptiveAndImplicitAgreeWithFineRk4OpenLoop) {
 
 TEST_P(Rotors, MomentaHoldToTheToleranceWithTheAirOff) {
   // docs/model.md (D29): no air and no torque: p_θ constant, p_h(t) = p_h(0) − m g t.
-  const Parameters p = testing::without_air(Parameters{});
+  const Parameters p = testing::without_air(testing::paper_parameters());
   const auto system = rotor(GetParam(), p);
   const Eigen::VectorXd x0 = testing::excited_state(*system);
   const Eigen::VectorXd p0 = system->generalized_momentum(x0);
@@ -280,7 +285,7 @@ INSTANTIATE_TEST_SUITE_P(BothDiscretizations, Rotors,
 
 TEST(RotorStops, DeflectionLimitLocatedToTheTolerance) {
   // The CLI test's spin-up (1e6 N·m bends the tip past 0.2 m within milliseconds).
-  const Parameters p;
+  const Parameters p = testing::paper_parameters();
   const auto system = rotor(DiscretizationMethod::finite_difference, p);
   const Eigen::VectorXd x0 = initial_state(*system, InitialConditions{});
   ConstantInput spin_up(0.0, 1e6);
