@@ -69,11 +69,11 @@ constexpr const char* to_string(PolarKind kind) {
 
 /// What, besides the polar, defines the blade-element model.
 struct BladeElementOptions {
-  int num_blades = 1;  ///< N_b ≥ 1 [-]
-  double twist = 0.0;  ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
+  int num_blades = 1;                   ///< N_b ≥ 1 [-]
+  double twist = 0.0;                   ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
   InflowKind inflow = InflowKind::bem;  ///< how v_i is found (a configuration's default)
-  bool tip_loss = true;                     ///< Prandtl's tip loss (BEMT only)
-  bool root_loss = false;                   ///< Prandtl's root loss at the hub radius (BEMT only)
+  bool tip_loss = true;                 ///< Prandtl's tip loss (BEMT only)
+  bool root_loss = false;               ///< Prandtl's root loss at the hub radius (BEMT only)
   /// Test only: φ forced to 0 in (D65)–(D66) (W keeps U_p + v_i). With the flat-plate polar
   /// and no inflow this is the paper's flat plate (D15) exactly.
   bool zero_inflow_angle = false;
