@@ -7,7 +7,10 @@ directories' own paths are taken out. Times measured on the wall clock, the buil
 and files that are not CSV or JSON (figures, logs, reports) are not compared. A file in one tree
 only is a difference. Prints one line per file that differs and a count; exit 1 on a difference.
 
-    /usr/bin/python3 scripts/compare_outputs.py REFERENCE_DIR NEW_DIR
+    /usr/bin/python3 scripts/compare_outputs.py REFERENCE_DIR NEW_DIR [--new-keys K1,K2,...]
+
+--new-keys names configuration keys that the new build added (every summary lists every key):
+they may stand in the new tree's JSON only.
 """
 import csv
 import json
@@ -68,6 +71,8 @@ def differences(a, b, roots, path=""):
         for key in sorted(set(a) | set(b)):
             if key in UNCOMPARED_KEYS:
                 continue
+            if key not in a and key in NEW_KEYS:
+                continue
             if key not in a or key not in b:
                 yield f"{path}/{key}: only in one"
             else:
@@ -88,10 +93,18 @@ def differences(a, b, roots, path=""):
         yield f"{path}: {a!r} vs {b!r}"
 
 
+NEW_KEYS = set()
+
+
 def main():
-    if len(sys.argv) != 3:
+    arguments = sys.argv[1:]
+    if "--new-keys" in arguments:
+        at = arguments.index("--new-keys")
+        NEW_KEYS.update(arguments[at + 1].split(","))
+        del arguments[at:at + 2]
+    if len(arguments) != 2:
         sys.exit(__doc__)
-    ref, new = Path(sys.argv[1]).resolve(), Path(sys.argv[2]).resolve()
+    ref, new = Path(arguments[0]).resolve(), Path(arguments[1]).resolve()
     kinds = (".csv", ".json")
     files = {p.relative_to(ref) for p in ref.rglob("*") if p.suffix in kinds}
     files |= {p.relative_to(new) for p in new.rglob("*") if p.suffix in kinds}
