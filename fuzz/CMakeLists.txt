@@ -28,8 +28,11 @@ get_target_property(toml_include_dirs tomlplusplus::tomlplusplus INTERFACE_INCLU
 target_include_directories(rotorbeam_fuzz_model PRIVATE ${toml_include_dirs})
 target_compile_definitions(rotorbeam_fuzz_model PRIVATE TOML_HEADER_ONLY=1)
 target_compile_options(rotorbeam_fuzz_model PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
+# The time loop's error-controlled integrators (src/simulation/) call SUNDIALS.
 target_link_libraries(rotorbeam_fuzz_model PUBLIC rotorbeam_care Eigen3::Eigen
-  nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+  nlohmann_json::nlohmann_json fmt::fmt Threads::Threads SUNDIALS::arkode_shared
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  SUNDIALS::sunlinsoldense_shared)
 
 add_executable(config_fuzzer config_fuzzer.cpp)
 target_compile_options(config_fuzzer PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
