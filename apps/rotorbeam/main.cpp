@@ -11,9 +11,9 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "rotorbeam: a flexible blade on a rotating, climbing hub in hover, with strip-theory "
-      "aerodynamics, finite-difference and assumed-mode discretizations, RK4 and SDRE "
-      "speed control."};
+      "rotorbeam: flexible rotor blades on a spinning, climbing hub: blade-element/BEMT or the "
+      "paper's flat-plate air loads, finite-difference and assumed-mode beams, fixed-step and "
+      "error-controlled integrators, SDRE and PD control, linear analyses and sweeps."};
   app.require_subcommand(1);
   rotorbeam::cli::add_run_command(app);
   rotorbeam::cli::add_modes_command(app);

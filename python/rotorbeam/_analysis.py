@@ -43,6 +43,11 @@ class CampbellDiagram:
     ``crossings``: dicts {mode, harmonic, line, speed_rad_s, speed_rpm, frequency_rad_s,
     frequency_hz} where mode k meets the line ω = nΩ; ``divergences``: {mode, speed_rad_s,
     speed_rpm}; ``interrupted``: Ctrl-C stopped it (the speeds done are there).
+    Column k of ``omega`` is one mode followed across the speeds by its shape (MAC), named
+    ``labels[k]`` (its dominant bending field and rank, e.g. "flatwise 2");
+    ``participation[field]``: speeds × modes, that field's share of each mode's kinetic energy;
+    ``mode_labels``: {mode, label, field, index, min_tracking_mac} per mode (a low MAC: the
+    speed grid is too coarse to follow that mode).
     """
 
     method: str
@@ -52,6 +57,9 @@ class CampbellDiagram:
     divergences: List[Dict[str, Any]]
     centrifugal_stiffening: bool = False
     interrupted: bool = False
+    labels: List[str] = field(default_factory=list)
+    participation: Dict[str, np.ndarray] = field(default_factory=dict)
+    mode_labels: List[Dict[str, Any]] = field(default_factory=list)
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -167,7 +175,9 @@ def campbell(config: ConfigLike, speeds: Sequence[float], modes: int = 3, harmon
     native = _rotorbeam.campbell(cfg._native, values, int(modes), int(harmonics), sigint_is_pythons())
     return CampbellDiagram(native["method"], np.asarray(native["speeds"]), np.asarray(native["omega"]),
                            native["crossings"], native["divergences"], native["centrifugal_stiffening"],
-                           native["interrupted"])
+                           native["interrupted"], [m["label"] for m in native["mode_labels"]],
+                           {name: np.asarray(share) for name, share in native["participation"].items()},
+                           native["mode_labels"])
 
 
 def linearize(config: ConfigLike, speed: Optional[float] = None) -> Linearization:

@@ -39,6 +39,12 @@ def test_campbell_matches_the_cli(cli, root, tmp_path):
     assert diagram.divergences == written["divergences"]
     assert diagram.omega.shape == (31, 3)
     assert not diagram.interrupted
+    # The modes are named and followed by shape; the one flatwise field carries all the energy.
+    assert diagram.labels == ["flatwise 1", "flatwise 2", "flatwise 3"]
+    assert [m["label"] for m in written["mode_labels"]] == diagram.labels
+    assert diagram.participation["flatwise"].shape == (31, 3)
+    assert np.allclose(diagram.participation["flatwise"], 1.0, rtol=0, atol=1e-12)
+    assert min(m["min_tracking_mac"] for m in diagram.mode_labels) > 0.99
     with pytest.raises(rotorbeam.ConfigError, match="--speeds: must increase"):
         rotorbeam.campbell(cfg, [2, 1])
 

@@ -13,35 +13,6 @@
 
 namespace rotorbeam {
 
-namespace {
-
-/// Columns: the beam's modes at `speed` (M_cc c̈ + K_Ω c = 0), ascending in ω², each scaled
-/// to unit kinetic norm Φᵀ M_cc Φ = 1, so that |a_k|² of c = Φ a is mode k's share.
-Eigen::MatrixXd beam_modes_at(const HubBeamSystem& plant, double speed) {
-  const double sin_alpha = std::sin(plant.parameters().angle_of_attack);
-  const Eigen::VectorXd& mass = plant.beam_mass_diagonal();
-  Eigen::MatrixXd op =
-      mass.cwiseInverse().asDiagonal() *
-      (plant.stiffness_matrix() + speed * speed * plant.centrifugal_stiffness_matrix());
-  op.diagonal().array() -= speed * speed * sin_alpha * sin_alpha;
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(op, true);
-  const Eigen::Index n = op.rows();
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return solver.eigenvalues()[a].real() < solver.eigenvalues()[b].real();
-  });
-  Eigen::MatrixXd modes(n, n);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::VectorXd shape = solver.eigenvectors().col(order[static_cast<std::size_t>(k)]).real();
-    shape /= std::sqrt(shape.dot(mass.asDiagonal() * shape));
-    modes.col(k) = shape;
-  }
-  return modes;
-}
-
-}  // namespace
-
 std::vector<LinearMode> linear_modes(const HubBeamSystem& plant, const Eigen::MatrixXd& A,
                                      double speed) {
   const int n = plant.num_beam_coordinates();
@@ -50,7 +21,8 @@ std::vector<LinearMode> linear_modes(const HubBeamSystem& plant, const Eigen::Ma
   const Eigen::VectorXcd& lambda = solver.eigenvalues();
   const double scale = lambda.cwiseAbs().maxCoeff();
   // The beam's shapes at the trim speed name the beam modes.
-  const Eigen::MatrixXd shapes = beam_modes_at(plant, speed);
+  RotatingFrequencies rotating(plant);
+  const Eigen::MatrixXd& shapes = rotating.modes(speed).shapes;
   const Eigen::PartialPivLU<Eigen::MatrixXd> shapes_lu(shapes);
 
   std::vector<LinearMode> modes;

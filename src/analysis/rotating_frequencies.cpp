@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace rotorbeam {
 
@@ -26,7 +27,7 @@ RotatingFrequencies::RotatingFrequencies(const HubBeamSystem& system)
   sin2_alpha_ = sin_alpha * sin_alpha;
 }
 
-const Eigen::VectorXd& RotatingFrequencies::squared_frequencies(double speed) {
+void RotatingFrequencies::form_operator(double speed) {
   const Eigen::MatrixXd& K = system_.stiffness_matrix();
   const Eigen::MatrixXd& KG = system_.centrifugal_stiffness_matrix();
   const double speed2 = speed * speed;
@@ -39,22 +40,60 @@ const Eigen::VectorXd& RotatingFrequencies::squared_frequencies(double speed) {
     operator_.noalias() = mass_.cwiseInverse().asDiagonal() * (K + speed2 * KG);
   }
   operator_.diagonal().array() -= speed2 * sin2_alpha_;
+}
+
+void RotatingFrequencies::solve(bool with_shapes) {
   imaginary_part_ = 0.0;
+  const Eigen::Index n = operator_.rows();
   if (symmetric_) {
-    symmetric_solver_.compute(operator_, Eigen::EigenvaluesOnly);
+    symmetric_solver_.compute(operator_,
+                              with_shapes ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
     squared_ = symmetric_solver_.eigenvalues();  // ascending
-  } else {
-    general_solver_.compute(operator_, false);
-    const auto& lambda = general_solver_.eigenvalues();
-    for (Eigen::Index i = 0; i < lambda.size(); ++i) {
-      squared_[i] = lambda[i].real();
-      if (lambda[i] != 0.0)
-        imaginary_part_ =
-            std::max(imaginary_part_, std::abs(lambda[i].imag()) / std::abs(lambda[i]));
+    if (with_shapes) {
+      // y of M^{-½} K_Ω M^{-½} y = ω² y with yᵀy = 1 is c = M^{-½} y with cᵀ M c = 1.
+      modes_.squared_frequencies = squared_;
+      modes_.shapes.noalias() = inverse_sqrt_mass_.asDiagonal() * symmetric_solver_.eigenvectors();
     }
-    std::sort(squared_.begin(), squared_.end());
+    return;
   }
+  general_solver_.compute(operator_, with_shapes);
+  const auto& lambda = general_solver_.eigenvalues();
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    order[static_cast<std::size_t>(i)] = i;
+    if (lambda[i] != 0.0)
+      imaginary_part_ = std::max(imaginary_part_, std::abs(lambda[i].imag()) / std::abs(lambda[i]));
+  }
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return lambda[a].real() < lambda[b].real(); });
+  for (Eigen::Index k = 0; k < n; ++k)
+    squared_[k] = lambda[order[static_cast<std::size_t>(k)]].real();
+  if (!with_shapes) return;
+  modes_.squared_frequencies = squared_;
+  modes_.shapes.resize(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    // The eigenvalues are real (the note in the header), so are the vectors up to a phase:
+    // rotate by the phase of the largest entry before taking the real part.
+    Eigen::VectorXcd v = general_solver_.eigenvectors().col(order[static_cast<std::size_t>(k)]);
+    Eigen::Index largest = 0;
+    v.cwiseAbs().maxCoeff(&largest);
+    v *= std::abs(v[largest]) / v[largest];
+    Eigen::VectorXd shape = v.real();
+    shape /= std::sqrt(shape.dot(mass_.asDiagonal() * shape));
+    modes_.shapes.col(k) = shape;
+  }
+}
+
+const Eigen::VectorXd& RotatingFrequencies::squared_frequencies(double speed) {
+  form_operator(speed);
+  solve(false);
   return squared_;
+}
+
+const RotatingModes& RotatingFrequencies::modes(double speed) {
+  form_operator(speed);
+  solve(true);
+  return modes_;
 }
 
 Eigen::VectorXd RotatingFrequencies::frequencies(double speed) {

@@ -61,8 +61,24 @@ nlohmann::json to_json(const CampbellDiagram& diagram) {
     divergences.push_back(
         {{"mode", d.mode}, {"speed_rad_s", d.speed}, {"speed_rpm", d.speed * kRpmPerRadS}});
   }
+  nlohmann::json labels = nlohmann::json::array();
+  for (std::size_t k = 0; k < diagram.labels.size(); ++k) {
+    const auto column = static_cast<Eigen::Index>(k);
+    labels.push_back(
+        {{"mode", k + 1},
+         {"label", diagram.labels[k].text()},
+         {"field", diagram.labels[k].field},
+         {"index", diagram.labels[k].index},
+         {"min_tracking_mac",
+          diagram.tracking_mac.rows() > 0 ? diagram.tracking_mac.col(column).minCoeff() : 1.0}});
+  }
+  nlohmann::json participation = nlohmann::json::object();
+  for (std::size_t f = 0; f < diagram.fields.size() && f < diagram.participation.size(); ++f)
+    participation[diagram.fields[f]] = matrix_json(diagram.participation[f]);
   return {{"speeds_rad_s", vector_json(diagram.speeds)},
           {"modes", diagram.frequencies.cols()},
+          {"mode_labels", labels},
+          {"participation", participation},
           {"crossings", crossings},
           {"divergences", divergences},
           {"interrupted", diagram.interrupted}};

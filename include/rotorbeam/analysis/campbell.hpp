@@ -1,15 +1,16 @@
 #pragma once
 // The Campbell diagram (docs/model.md (D63)): the rotating beam's frequencies against the hub
-// speed, with the speeds where a mode crosses a per-revolution line ω = nΩ (1P, 2P, …) and
-// where a mode diverges (ω² = 0; only without centrifugal stiffening). Crossings are roots of
-// ω_k(Ω) − nΩ found between the samples by a bracketed root find on the model itself, not
-// read off the grid.
+// speed, each mode followed by its shape and named by its field (D110), with the speeds where a
+// mode crosses a per-revolution line ω = nΩ (1P, 2P, …) and where a mode diverges (ω² = 0; only
+// without centrifugal stiffening). Crossings are roots of ω_k(Ω) − nΩ found between the samples by
+// a bracketed root find on the model itself, not read off the grid.
 
 #include <Eigen/Core>
 #include <atomic>
 #include <functional>
 #include <vector>
 
+#include "rotorbeam/analysis/mode_tracking.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
 
 namespace rotorbeam {
@@ -37,8 +38,17 @@ struct CampbellDivergence {
 };
 
 struct CampbellDiagram {
-  Eigen::VectorXd speeds;       ///< [rad/s]
-  Eigen::MatrixXd frequencies;  ///< speeds × modes [rad/s]; NaN where a mode is divergent
+  Eigen::VectorXd speeds;  ///< [rad/s]
+  /// speeds × modes [rad/s]; NaN where a mode is divergent. Column k is one mode followed by
+  /// its shape (D110), labels[k]; at the first speed the columns are in ascending order.
+  Eigen::MatrixXd frequencies;
+  std::vector<ModeLabel> labels;    ///< per column: dominant field and rank at the first speed
+  std::vector<std::string> fields;  ///< the beam's bending fields (beam_fields)
+  /// Per field, speeds × modes: that field's share of the mode's kinetic energy [-].
+  std::vector<Eigen::MatrixXd> participation;
+  /// speeds × modes: the MAC of each mode's shape with its shape at the previous speed (1 at
+  /// the first); a low value says the grid is too coarse to follow the mode [-].
+  Eigen::MatrixXd tracking_mac;
   std::vector<CampbellCrossing> crossings;  ///< by mode, then harmonic, then speed
   std::vector<CampbellDivergence> divergences;
   bool interrupted =

@@ -16,6 +16,14 @@
 
 namespace rotorbeam {
 
+/// The beam's modes at one hub speed: ω_k² ascending and their shapes, the columns of Φ in the
+/// beam coordinates c, each scaled to unit kinetic norm Φ_kᵀ M_cc Φ_k = 1 [kg], so that |a_k|²
+/// of c = Φ a is mode k's share of the kinetic energy.
+struct RotatingModes {
+  Eigen::VectorXd squared_frequencies;  ///< ω_k² [rad²/s²]; negative for a divergent mode
+  Eigen::MatrixXd shapes;               ///< n × n [coordinate units per √kg]
+};
+
 class RotatingFrequencies {
  public:
   /// Keeps a reference to `system`, which must outlive this object.
@@ -24,6 +32,8 @@ class RotatingFrequencies {
   /// ω_k² [rad²/s²] at hub speed `speed` [rad/s], ascending; negative for a mode that the
   /// centrifugal softening has made statically divergent.
   const Eigen::VectorXd& squared_frequencies(double speed);
+  /// ω_k² and the shapes at `speed` [rad/s]: the same eigenproblem with its eigenvectors.
+  const RotatingModes& modes(double speed);
   /// ω_k [rad/s], ascending; NaN for a divergent mode (ω_k² < 0).
   Eigen::VectorXd frequencies(double speed);
   /// Largest |Im λ| / |λ| of the last non-symmetric solve (0 on the symmetric path): how far
@@ -40,9 +50,16 @@ class RotatingFrequencies {
   Eigen::VectorXd inverse_sqrt_mass_;
   Eigen::MatrixXd operator_;  ///< scaled K_Ω at the current speed
   Eigen::VectorXd squared_;
+  RotatingModes modes_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> symmetric_solver_;
   Eigen::EigenSolver<Eigen::MatrixXd> general_solver_;
   double imaginary_part_ = 0.0;
+
+  /// operator_ at `speed` (see squared_frequencies).
+  void form_operator(double speed);
+  /// Solves the eigenproblem of operator_ into squared_ (ascending), and into modes_ too when
+  /// `with_shapes`.
+  void solve(bool with_shapes);
 };
 
 }  // namespace rotorbeam

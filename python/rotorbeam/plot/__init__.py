@@ -187,23 +187,41 @@ def beam(result: Any, title: Optional[str] = None):
 def draw_campbell(ax, speeds: Sequence[float], frequencies_hz: Mapping[int, Sequence[float]],
                   crossings: Iterable[Mapping[str, Any]], divergences: Iterable[Mapping[str, Any]] = (),
                   stiffened: bool = False, method: str = "",
-                  compare: Optional[tuple] = None) -> None:
+                  compare: Optional[tuple] = None,
+                  labels: Optional[Sequence[Mapping[str, Any]]] = None) -> None:
     """Campbell diagram on ``ax``: frequency [Hz] of each mode against rotor speed [rpm] (rad/s on
     top), the per-revolution lines nP, the crossings (circles) and divergences (red).
     ``frequencies_hz`` maps mode number → frequencies at ``speeds`` [rad/s]; ``compare`` is
-    (speeds, frequencies_hz) of the diagram with the stiffening the other way (dashed)."""
+    (speeds, frequencies_hz) of the diagram with the stiffening the other way (dashed);
+    ``labels``: campbell.json's mode_labels ({mode, label, field}): the lines are named by them
+    and coloured by field (one colour family per bending field)."""
     crossings = list(crossings)
     rpm = [s * RPM_PER_RAD_S for s in speeds]
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     label = "stiffened" if stiffened else "unstiffened"
-    for i, (k, f) in enumerate(frequencies_hz.items()):
-        ax.plot(rpm, f, "-", color=colors[i % len(colors)], lw=2, label=f"mode {k} ({label})")
+    names = {m["mode"]: m for m in (labels or [])}
+    field_maps = {"flap": "Blues", "lag": "Reds", "flatwise": None}
+    fields = sorted({m["field"] for m in names.values()})
+    line_colors = {}
+    for i, k in enumerate(frequencies_hz):
+        entry = names.get(k)
+        cmap = field_maps.get(entry["field"]) if entry else None
+        if entry and cmap is None and len(fields) > 1:
+            cmap = "Greens"
+        if cmap:
+            rank = entry["index"]
+            line_colors[k] = plt.get_cmap(cmap)(0.9 - 0.5 * min(rank - 1, 5) / 5)
+        else:
+            line_colors[k] = colors[i % len(colors)]
+    for k, f in frequencies_hz.items():
+        name = names[k]["label"] if k in names else f"mode {k}"
+        ax.plot(rpm, f, "-", color=line_colors[k], lw=2, label=f"{name} ({label})")
     if compare is not None:
         other = "stiffened" if not stiffened else "unstiffened"
         cspeeds, cfreqs = compare
         for i, (k, f) in enumerate(cfreqs.items()):
-            ax.plot([s * RPM_PER_RAD_S for s in cspeeds], f, "--", color=colors[i % len(colors)], lw=1.2,
-                    label=f"mode {k} ({other})")
+            ax.plot([s * RPM_PER_RAD_S for s in cspeeds], f, "--", color=line_colors.get(k, colors[i % len(colors)]),
+                    lw=1.2, label=f"{names[k]['label'] if k in names else f'mode {k}'} ({other})")
     top = max((max(v for v in f if not math.isnan(v)) for f in frequencies_hz.values()
                if any(not math.isnan(v) for v in f)), default=1.0) * 1.1
     harmonics = sorted({c["harmonic"] for c in crossings} | set(range(1, 7)))
@@ -246,7 +264,7 @@ def campbell(diagram: Any, compare: Any = None, ax: Any = None):
     if compare is not None:
         other = (list(compare.speeds), _modes_by_number(compare.omega))
     draw_campbell(ax, list(diagram.speeds), _modes_by_number(diagram.omega), diagram.crossings, diagram.divergences,
-                  diagram.centrifugal_stiffening, diagram.method, other)
+                  diagram.centrifugal_stiffening, diagram.method, other, getattr(diagram, "mode_labels", None))
     fig.tight_layout()
     return fig
 

@@ -33,7 +33,7 @@ def campbell(directory):
     fig, ax = plt.subplots(figsize=(8, 5.5))
     draw_campbell(ax, speeds, freqs, summary["crossings"], summary.get("divergences", []),
                   summary.get("centrifugal_stiffening", False), summary.get("method", ""),
-                  read_campbell_csv(compare) if compare.exists() else None)
+                  read_campbell_csv(compare) if compare.exists() else None, summary.get("mode_labels"))
     fig.tight_layout()
     fig.savefig(directory / "campbell.png", dpi=130)
     plt.close(fig)
