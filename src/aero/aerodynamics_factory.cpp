@@ -5,6 +5,7 @@
 #include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/aero/flat_plate.hpp"
 #include "rotorbeam/aero/polar.hpp"
+#include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
 
@@ -21,6 +22,11 @@ std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
                                                          std::shared_ptr<const Polar> polar) {
   switch (kind) {
     case AerodynamicsKind::flat_plate:
+      if (!options.sections.empty()) {
+        throw InputError(
+            "aerodynamics.model = \"flat-plate\" has one chord (beam.chord); a blade with "
+            "sections along the span needs aerodynamics.model = \"blade-element\"");
+      }
       return std::make_unique<FlatPlateAerodynamics>(rotor.air_density, rotor.chord, rotor.pitch);
     case AerodynamicsKind::blade_element:
       return make_blade_element(rotor.air_density, rotor.chord, rotor.pitch, rotor.hub_radius,

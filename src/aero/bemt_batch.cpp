@@ -147,8 +147,8 @@ void solve_bemt_chunk(const BemtChunk& chunk, InflowStart* starts, BemtChunkAnsw
   // The residual G and its partials (bemt.cpp, AnnulusResidual::evaluate), the Newton step,
   // its acceptance, and the section values carried to the root.
   const double tolerance = chunk.angle_tolerance;
-  const double inverse_density = 1.0 / chunk.air_density;        // [m³/kg]
-  const double dynamic = 0.5 * chunk.air_density * chunk.chord;  // ½ρc [kg/m²]
+  const double inverse_density = 1.0 / chunk.air_density;  // [m³/kg]
+  const double half_density = 0.5 * chunk.air_density;     // ½ρ [kg/m³]
   bool descent = false;  // a station whose momentum theory may leave the climb branch
   for (int i = 0; i < lanes; ++i) descent |= !(chunk.climb_speed[i] >= 0.0);
   const auto residual_and_step = [&]<bool kDescent>() {
@@ -162,7 +162,7 @@ void solve_bemt_chunk(const BemtChunk& chunk, InflowStart* starts, BemtChunkAnsw
       const double drag_slope = p.drag1 + 2.0 * p.drag2 * alpha;
       const double normal = lift * c - drag * s;
       const double normal_by_angle = -p.lift_slope * c - lift * s + drag_slope * s - drag * c;
-      const double thrust_per_normal_by_speed = blades * chunk.air_density * chunk.chord * u;
+      const double thrust_per_normal_by_speed = blades * chunk.air_density * chunk.chord[i] * u;
       const double thrust_per_normal = 0.5 * thrust_per_normal_by_speed * u;
       const double scaled_thrust = thrust_per_normal * normal;  // (dT/dr) cos²φ [N/m]
       const double inverse_factor = 1.0 / factor[i];
@@ -216,7 +216,7 @@ void solve_bemt_chunk(const BemtChunk& chunk, InflowStart* starts, BemtChunkAnsw
       const double cos_phi = c * (1.0 - half_square) - s * step;
       const double lift_phi = lift - p.lift_slope * step;
       const double drag_phi = drag - drag_slope * step;
-      const double q = dynamic * u * u / (cos_phi * cos_phi);
+      const double q = half_density * chunk.chord[i] * u * u / (cos_phi * cos_phi);
       answer.thrust_per_length[i] = q * (lift_phi * cos_phi - drag_phi * sin_phi);
       answer.in_plane_force_per_length[i] = q * (lift_phi * sin_phi + drag_phi * cos_phi);
       // What bemt.cpp's remember() keeps, written below for the accepted stations only.

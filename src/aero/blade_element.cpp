@@ -62,8 +62,59 @@ BladeElementAerodynamics::BladeElementAerodynamics(double air_density, double ch
   if (options_.inflow == InflowKind::bem && options_.root_loss && !(hub_radius_ > 0.0)) {
     throw InputError("aerodynamics.root_loss = true needs hub.radius > 0 (the root radius)");
   }
+  const SpanwiseSections& sections = options_.sections;
+  if (!sections.empty()) {
+    validate(sections, "blade sections");
+    if (options_.twist != 0.0) {
+      throw InputError("rotor.twist_deg = " + format_number(options_.twist * kDegreesPerRadian) +
+                       " with blade sections along the span: their twist replaces it (set 0)");
+    }
+    // The pitch is linear between stations: its extremes are at stations.
+    for (std::size_t k = 0; k < sections.size(); ++k) {
+      const double pitch = pitch_ + sections.twist[k];
+      if (std::abs(pitch) >= 0.5 * std::numbers::pi) {
+        throw InputError("blade sections: station " + std::to_string(k + 1) + " (span fraction " +
+                         format_number(sections.span_fraction[k]) +
+                         "): its pitch α + twist = " + format_number(pitch * kDegreesPerRadian) +
+                         " deg must lie strictly between -90 and 90 deg");
+      }
+    }
+    for (const std::shared_ptr<const Polar>& polar : sections.polars) {
+      station_polars_.push_back(polar ? polar.get() : polar_.get());
+    }
+  }
   grid_vectorized_ = linear_polar_ != nullptr && !options_.zero_inflow_angle &&
-                     !(options_.inflow == InflowKind::bem && options_.root_loss);
+                     !(options_.inflow == InflowKind::bem && options_.root_loss) &&
+                     station_polars_.empty();
+}
+
+// (D105)–(D106): s = x/L in [s_k, s_k+1], w = (s − s_k)/(s_k+1 − s_k); c and α_tw linear in
+// w, the polars blended with w (a station's own polar at w = 0 or 1).
+BladeElementAerodynamics::SectionGeometry BladeElementAerodynamics::interpolated_section(
+    double x) const {
+  const SpanwiseSections& s = options_.sections;
+  const std::vector<double>& f = s.span_fraction;
+  const double span = std::clamp(x / length_, 0.0, 1.0);  // NaN stays NaN
+  // The interval k with f[k] ≤ span < f[k+1] (the last one for the tip).
+  const auto above = std::upper_bound(f.begin() + 1, f.end() - 1, span);
+  const auto k = static_cast<std::size_t>(above - f.begin()) - 1;
+  const double w = (span - f[k]) / (f[k + 1] - f[k]);
+  SectionGeometry g{s.chord[k] + w * (s.chord[k + 1] - s.chord[k]),
+                    pitch_ + (s.twist[k] + w * (s.twist[k + 1] - s.twist[k])), polar_.get(),
+                    BlendedPolar(*polar_, *polar_, 0.0)};
+  if (!station_polars_.empty()) {
+    const Polar* inner = station_polars_[k];
+    const Polar* outer = station_polars_[k + 1];
+    if (w == 0.0 || inner == outer) {
+      g.single = inner;
+    } else if (w == 1.0) {
+      g.single = outer;
+    } else {
+      g.single = nullptr;
+      g.blend = BlendedPolar(*inner, *outer, w);
+    }
+  }
+  return g;
 }
 
 double BladeElementAerodynamics::disc_area() const {
@@ -72,11 +123,12 @@ double BladeElementAerodynamics::disc_area() const {
 
 // docs/model.md (D65)–(D66) with cos φ = U_t/W, sin φ = (U_p + v_i)/W, so that
 //   f_z = ½ρc W (C_L U_t − C_D w),   f_t = ½ρc W (C_L w + C_D U_t),   w = U_p + v_i.
-SectionLoads BladeElementAerodynamics::element(double x, double tangential, double wind,
-                                               SectionLoadDerivatives* derivatives,
+SectionLoads BladeElementAerodynamics::element(const SectionGeometry& g, double tangential,
+                                               double wind, SectionLoadDerivatives* derivatives,
                                                StationState* state) const {
-  const double k = 0.5 * air_density_ * chord_;
-  const double pitch = section_pitch(x);
+  const double k = 0.5 * air_density_ * g.chord;
+  const double pitch = g.pitch;
+  const Polar& polar = g.polar();
   // W [m/s]: √ instead of hypot (one ulp apart), hypot where the squares could under- or
   // overflow.
   double speed = std::sqrt(tangential * tangential + wind * wind);
@@ -84,7 +136,7 @@ SectionLoads BladeElementAerodynamics::element(double x, double tangential, doub
   SectionLoads loads;
   if (options_.zero_inflow_angle) {
     // φ = 0: f_z = ½ρcW² C_L(θ), f_t = ½ρcW² C_D(θ), as the paper's (D15).
-    const PolarCoefficients c = polar_->coefficients(pitch);
+    const PolarCoefficients c = polar.coefficients(pitch);
     const double q = k * (tangential * tangential + wind * wind);
     loads.lift = q * c.lift;
     loads.drag = q * c.drag;
@@ -104,7 +156,7 @@ SectionLoads BladeElementAerodynamics::element(double x, double tangential, doub
   const double phi = tangential > 0.0 ? std::atan(wind / tangential)
                      : speed > 0.0    ? std::atan2(wind, tangential)
                                       : 0.0;
-  const PolarCoefficients c = polar_->coefficients(pitch - phi);
+  const PolarCoefficients c = polar.coefficients(pitch - phi);
   loads.lift = k * speed * (c.lift * tangential - c.drag * wind);
   loads.drag = k * speed * (c.lift * wind + c.drag * tangential);
   loads.normal = loads.lift * cos_pitch_ + loads.drag * sin_pitch_;
@@ -136,14 +188,14 @@ SectionLoads BladeElementAerodynamics::element(double x, double tangential, doub
 }
 
 // The annulus of station x for the BEMT (D68), kept clear of the tip where F = 0.
-BemtSection BladeElementAerodynamics::bemt_section(double x, double tangential,
-                                                   double vertical) const {
+BemtSection BladeElementAerodynamics::bemt_section(double x, const SectionGeometry& g,
+                                                   double tangential, double vertical) const {
   BemtSection section;
   section.rotor_radius = rotor_radius();
   section.radius = std::min(hub_radius_ + x, section.rotor_radius * (1.0 - kTipOffset));
   section.num_blades = options_.num_blades;
-  section.chord = chord_;
-  section.pitch = section_pitch(x);
+  section.chord = g.chord;  // the local solidity N_b c(x)/(2π r_s) (D107)
+  section.pitch = g.pitch;
   section.tangential_speed = tangential;
   section.climb_speed = vertical;
   section.air_density = air_density_;
@@ -159,28 +211,29 @@ BemtOptions BladeElementAerodynamics::bemt_options(const BemtSection& section) c
 }
 
 // The inflow angle of station x by BEMT (D68), from the warm start, which is updated.
-BemtAngle BladeElementAerodynamics::bemt_angle(double x, double tangential, double vertical,
+BemtAngle BladeElementAerodynamics::bemt_angle(double x, const SectionGeometry& g,
+                                               double tangential, double vertical,
                                                InflowStart& warm_start,
                                                const BemtNewtonState* continued) const {
-  const BemtSection section = bemt_section(x, tangential, vertical);
+  const BemtSection section = bemt_section(x, g, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
   bemt.angle_tolerance = kBemtTolerance;
-  return continued ? solve_bemt_inflow_angle(section, *polar_, bemt, warm_start, *continued)
-                   : solve_bemt_inflow_angle(section, *polar_, bemt, warm_start);
+  return continued ? solve_bemt_inflow_angle(section, g.polar(), bemt, warm_start, *continued)
+                   : solve_bemt_inflow_angle(section, g.polar(), bemt, warm_start);
 }
 
 // (D65)–(D66) at the inflow angle φ: W = U_t/cos φ, so f_z = ½ρc (U_t/cos φ)² (C_L cos φ −
 // C_D sin φ) and f_t likewise (element() with w = U_t tan φ, without the tan and atan2).
-SectionLoads BladeElementAerodynamics::element_at_angle(double x, double tangential,
+SectionLoads BladeElementAerodynamics::element_at_angle(const SectionGeometry& g, double tangential,
                                                         double phi) const {
-  return element_at_angle(tangential, std::sin(phi), std::cos(phi),
-                          polar_->coefficients(section_pitch(x) - phi));
+  return element_at_angle(g.chord, tangential, std::sin(phi), std::cos(phi),
+                          g.polar().coefficients(g.pitch - phi));
 }
 
-SectionLoads BladeElementAerodynamics::element_at_angle(double tangential, double sin_phi,
-                                                        double cos_phi,
+SectionLoads BladeElementAerodynamics::element_at_angle(double chord, double tangential,
+                                                        double sin_phi, double cos_phi,
                                                         const PolarCoefficients& c) const {
-  const double q = 0.5 * air_density_ * chord_ * tangential * tangential / (cos_phi * cos_phi);
+  const double q = 0.5 * air_density_ * chord * tangential * tangential / (cos_phi * cos_phi);
   SectionLoads loads;
   loads.lift = q * (c.lift * cos_phi - c.drag * sin_phi);
   loads.drag = q * (c.lift * sin_phi + c.drag * cos_phi);
@@ -192,7 +245,7 @@ SectionLoads BladeElementAerodynamics::element_at_angle(double tangential, doubl
 BladeElementAerodynamics::StationState BladeElementAerodynamics::plain_station(
     double x, double tangential, double vertical) const {
   StationState state;
-  element(x, tangential, vertical, nullptr, &state);
+  element(section_geometry(x), tangential, vertical, nullptr, &state);
   return state;
 }
 
@@ -202,11 +255,12 @@ BladeElementAerodynamics::StationState BladeElementAerodynamics::bemt_station(
   // so has v_i (D68).
   if (!(tangential > 0.0)) return plain_station(x, tangential, vertical);
   StationState state;
-  const BemtSection section = bemt_section(x, tangential, vertical);
+  const SectionGeometry g = section_geometry(x);
+  const BemtSection section = bemt_section(x, g, tangential, vertical);
   BemtOptions bemt = bemt_options(section);
   bemt.angle_tolerance = kBemtTolerance;
-  const BemtSolution s = solve_bemt_section(section, *polar_, bemt);
-  element(x, tangential, vertical + s.induced_velocity, nullptr, &state);
+  const BemtSolution s = solve_bemt_section(section, g.polar(), bemt);
+  element(g, tangential, vertical + s.induced_velocity, nullptr, &state);
   state.induced_velocity = s.induced_velocity;
   state.loss_factor = s.loss_factor;
   return state;
@@ -215,7 +269,7 @@ BladeElementAerodynamics::StationState BladeElementAerodynamics::bemt_station(
 SectionLoads BladeElementAerodynamics::plain_station_loads(double x, double tangential,
                                                            double vertical) const {
   try {
-    return element(x, tangential, vertical, nullptr, nullptr);
+    return element(section_geometry(x), tangential, vertical, nullptr, nullptr);
   } catch (const RunError& error) {
     rethrow_at_station(error, x, hub_radius_ + x);
   }
@@ -225,17 +279,18 @@ SectionLoads BladeElementAerodynamics::bemt_station_loads(double x, double tange
                                                           double vertical, InflowStart& warm_start,
                                                           const BemtNewtonState* continued) const {
   try {
-    if (!(tangential > 0.0)) return element(x, tangential, vertical, nullptr, nullptr);
-    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start, continued);
+    const SectionGeometry g = section_geometry(x);
+    if (!(tangential > 0.0)) return element(g, tangential, vertical, nullptr, nullptr);
+    const BemtAngle angle = bemt_angle(x, g, tangential, vertical, warm_start, continued);
     const double phi = angle.inflow_angle;
     if (options_.zero_inflow_angle) {
-      return element(x, tangential, tangential * std::tan(phi), nullptr, nullptr);
+      return element(g, tangential, tangential * std::tan(phi), nullptr, nullptr);
     }
     if (angle.has_section_values) {
-      return element_at_angle(tangential, angle.sin_inflow_angle, angle.cos_inflow_angle,
+      return element_at_angle(g.chord, tangential, angle.sin_inflow_angle, angle.cos_inflow_angle,
                               angle.coefficients);
     }
-    return element_at_angle(x, tangential, phi);
+    return element_at_angle(g, tangential, phi);
   } catch (const RunError& error) {
     rethrow_at_station(error, x, hub_radius_ + x);
   }
@@ -245,7 +300,7 @@ SectionLoadDerivatives BladeElementAerodynamics::plain_station_load_derivatives(
     double x, double tangential, double vertical) const {
   SectionLoadDerivatives d;
   try {
-    element(x, tangential, vertical, &d, nullptr);
+    element(section_geometry(x), tangential, vertical, &d, nullptr);
   } catch (const RunError& error) {
     rethrow_at_station(error, x, hub_radius_ + x);
   }
@@ -262,24 +317,25 @@ SectionLoadDerivatives BladeElementAerodynamics::bemt_station_load_derivatives(
   double phi = 0.0;
   BemtResidual g;  // G's partials at (or within the tolerance of) φ
   g.by_angle = 0.0;
+  const SectionGeometry geometry = section_geometry(x);
   try {
     if (!(tangential > 0.0)) {
-      element(x, tangential, vertical, &d, nullptr);
+      element(geometry, tangential, vertical, &d, nullptr);
       return d;
     }
-    const BemtAngle angle = bemt_angle(x, tangential, vertical, warm_start);
+    const BemtAngle angle = bemt_angle(x, geometry, tangential, vertical, warm_start);
     phi = angle.inflow_angle;
     if (angle.has_partials) g = angle.partials;
   } catch (const RunError& error) {
     rethrow_at_station(error, x, hub_radius_ + x);
   }
   const double tan_phi = std::tan(phi);
-  element(x, tangential, tangential * tan_phi, &d, nullptr);
+  element(geometry, tangential, tangential * tan_phi, &d, nullptr);
   if (g.by_angle == 0.0) {
     // The last iterate more than the tolerance from φ (a Newton step accepted by its error
     // bound), or none (φ_0 exact, the Brent fallback): the partials at φ itself.
-    const BemtSection section = bemt_section(x, tangential, vertical);
-    g = bemt_residual_partials(section, *polar_, bemt_options(section), phi);
+    const BemtSection section = bemt_section(x, geometry, tangential, vertical);
+    g = bemt_residual_partials(section, geometry.polar(), bemt_options(section), phi);
   }
   if (!(std::isfinite(g.by_angle) && g.by_angle != 0.0)) return d;  // the frozen-inflow partials
   const double phi_t = -g.by_tangential_speed / g.by_angle;
@@ -297,18 +353,18 @@ SectionLoadDerivatives BladeElementAerodynamics::bemt_station_load_derivatives(
 
 // element() restricted to the loads and their w-partials (U_t fixed), for U_t > 0:
 // φ = atan(w/U_t), W = √(U_t² + w²); the same formulas as element()'s by_vertical_speed.
-SectionLoads BladeElementAerodynamics::element_by_wind(double x, double tangential, double wind,
-                                                       SectionLoads& by_wind) const {
+SectionLoads BladeElementAerodynamics::element_by_wind(const SectionGeometry& g, double tangential,
+                                                       double wind, SectionLoads& by_wind) const {
   if (options_.zero_inflow_angle || !(tangential > 0.0)) {
     SectionLoadDerivatives d;
-    const SectionLoads loads = element(x, tangential, wind, &d, nullptr);
+    const SectionLoads loads = element(g, tangential, wind, &d, nullptr);
     by_wind = d.by_vertical_speed;
     return loads;
   }
-  const double k = 0.5 * air_density_ * chord_;
+  const double k = 0.5 * air_density_ * g.chord;
   const double speed2 = tangential * tangential + wind * wind;
   const double speed = std::sqrt(speed2);  // W [m/s]
-  const PolarCoefficients c = polar_->coefficients(section_pitch(x) - std::atan(wind / tangential));
+  const PolarCoefficients c = g.polar().coefficients(g.pitch - std::atan(wind / tangential));
   const double z = c.lift * tangential - c.drag * wind;
   const double t = c.lift * wind + c.drag * tangential;
   SectionLoads loads;

@@ -25,23 +25,16 @@ using blade_element_detail::rethrow_at_station;
 using station_batch::kChunk;
 using station_batch::LinearSection;
 
-// What the element's loops need besides the speeds.
+// What the element's loops need besides the speeds and the sections (ChunkSpeeds).
 struct ElementConstants {
-  double dynamic = 0.0;                     ///< ½ρ_f c [kg/m²]
-  double pitch = 0.0;                       ///< θ at the root [rad]
-  double twist = 0.0;                       ///< θ(L) − θ(0) [rad]
-  double length = 1.0;                      ///< L [m]
+  double half_density = 0.0;                ///< ½ρ_f [kg/m³]
   double cos_pitch = 1.0, sin_pitch = 0.0;  ///< of the root's pitch α (f_n, (D15))
   LinearSection polar;
 };
-ElementConstants make_element_constants(double air_density, double chord, double pitch,
-                                        double twist, double length, double sin_pitch,
-                                        double cos_pitch, const LinearPolar& polar) {
+ElementConstants make_element_constants(double air_density, double sin_pitch, double cos_pitch,
+                                        const LinearPolar& polar) {
   ElementConstants e;
-  e.dynamic = 0.5 * air_density * chord;
-  e.pitch = pitch;
-  e.twist = twist;
-  e.length = length;
+  e.half_density = 0.5 * air_density;
   e.cos_pitch = cos_pitch;
   e.sin_pitch = sin_pitch;
   e.polar = {polar.lift_curve_slope(), polar.zero_lift_angle(), polar.drag_constant(),
@@ -58,10 +51,12 @@ struct ElementChunk {
   double lift_by_tangential[kChunk];  // ∂ℓ/∂U_t [N·s/m²] (the uniform inflow's predictor)
   std::int64_t fine[kChunk];          // as wide as a double (station_batch.hpp)
 };
-// The chunk's stations x [m], speeds U_t and w [m/s], `lanes` of each (padded).
+// The chunk's stations x [m], speeds U_t and w [m/s], `lanes` of each (padded), and their
+// sections (sample_sections): chord c(x) [m], pitch α + α_tw(x) [rad].
 struct ChunkSpeeds {
   int lanes = 0;  ///< padded(stations)
   double x[kChunk], tangential[kChunk], wind[kChunk];
+  double chord[kChunk], pitch[kChunk];
 };
 // Stations [begin, begin + n) of the grid into `c`, w = U_p + v_i, padded with the last.
 void gather(const Eigen::Ref<const Eigen::VectorXd>& stations,
@@ -79,7 +74,6 @@ void gather(const Eigen::Ref<const Eigen::VectorXd>& stations,
 
 template <bool kByWind>
 void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk& out) {
-  const double* x = c.x;
   const double* tangential = c.tangential;
   const double* wind = c.wind;
   const int lanes = c.lanes;
@@ -93,14 +87,15 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
   for (int i = 0; i < lanes; ++i) {
     const double u = tangential[i], w = wind[i];
     const double speed2 = u * u + w * w;
-    const double speed = std::sqrt(speed2);                             // W [m/s]
-    const double alpha = e.pitch + e.twist * x[i] / e.length - phi[i];  // section_pitch(x) − φ
+    const double speed = std::sqrt(speed2);              // W [m/s]
+    const double alpha = c.pitch[i] - phi[i];            // section_pitch(x) − φ
+    const double dynamic = e.half_density * c.chord[i];  // ½ρ_f c(x) [kg/m²]
     const double lift = p.lift_slope * (alpha - p.zero_lift_angle);
     const double drag = p.drag0 + (p.drag1 + p.drag2 * alpha) * alpha;
     const double z = lift * u - drag * w;
     const double t = lift * w + drag * u;
-    out.lift[i] = e.dynamic * speed * z;
-    out.drag[i] = e.dynamic * speed * t;
+    out.lift[i] = dynamic * speed * z;
+    out.drag[i] = dynamic * speed * t;
     out.normal[i] = out.lift[i] * e.cos_pitch + out.drag[i] * e.sin_pitch;
     out.fine[i] = (u > 0.0) & (speed > 1e-150) & (speed < 1e150) &
                   (std::abs(alpha) < std::numeric_limits<double>::infinity());
@@ -113,19 +108,45 @@ void element_chunk(const ElementConstants& e, const ChunkSpeeds& c, ElementChunk
       const double by_speed2 = 1.0 / speed2, by_speed = speed * by_speed2;
       const double w_p = w * by_speed, alpha_p = -u * by_speed2;
       out.lift_by_wind[i] =
-          e.dynamic * (w_p * z + speed * ((p.lift_slope * u - drag_slope * w) * alpha_p - drag));
+          dynamic * (w_p * z + speed * ((p.lift_slope * u - drag_slope * w) * alpha_p - drag));
       out.drag_by_wind[i] =
-          e.dynamic * (w_p * t + speed * ((p.lift_slope * w + drag_slope * u) * alpha_p + lift));
+          dynamic * (w_p * t + speed * ((p.lift_slope * w + drag_slope * u) * alpha_p + lift));
       out.normal_by_wind[i] = out.lift_by_wind[i] * e.cos_pitch + out.drag_by_wind[i] * e.sin_pitch;
       // ∂W/∂U_t = U_t/W, ∂α_e/∂U_t = w/W².
       out.lift_by_tangential[i] =
-          e.dynamic * (u * by_speed * z +
-                       speed * (lift + (p.lift_slope * u - drag_slope * w) * (w * by_speed2)));
+          dynamic * (u * by_speed * z +
+                     speed * (lift + (p.lift_slope * u - drag_slope * w) * (w * by_speed2)));
     }
   }
 }
 
 }  // namespace
+
+// section_geometry's chord and pitch at every lane. Without sections the expressions of
+// section_geometry (the same bits); with them, the interval found by walking from the last
+// lane's (the grid's stations increase, so this is O(1) per station) and checked both ways.
+void BladeElementAerodynamics::sample_sections(const double* x, int lanes, double* chord,
+                                               double* pitch) const {
+  const SpanwiseSections& s = options_.sections;
+  if (s.empty()) {
+    for (int i = 0; i < lanes; ++i) {
+      chord[i] = chord_;
+      pitch[i] = pitch_ + options_.twist * x[i] / length_;
+    }
+    return;
+  }
+  const double* f = s.span_fraction.data();
+  const std::size_t last = s.size() - 2;  // the last interval
+  std::size_t k = 0;
+  for (int i = 0; i < lanes; ++i) {
+    const double span = std::clamp(x[i] / length_, 0.0, 1.0);
+    while (k > 0 && span < f[k]) --k;
+    while (k < last && span >= f[k + 1]) ++k;
+    const double w = (span - f[k]) / (f[k + 1] - f[k]);
+    chord[i] = s.chord[k] + w * (s.chord[k + 1] - s.chord[k]);
+    pitch[i] = pitch_ + (s.twist[k] + w * (s.twist[k + 1] - s.twist[k]));
+  }
+}
 
 double blade_element_detail::lift_rate_sum(const Eigen::Ref<const Eigen::VectorXd>& tangential,
                                            const Eigen::Ref<const Eigen::VectorXd>& vertical,
@@ -155,12 +176,12 @@ void BladeElementAerodynamics::plain_grid_loads(const Eigen::Ref<const Eigen::Ve
     return;
   }
   const ElementConstants e =
-      make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
-                             cos_pitch_, *linear_polar_);
+      make_element_constants(air_density_, sin_pitch_, cos_pitch_, *linear_polar_);
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
     gather(stations, tangential, vertical, inflow, begin, n, c);
+    sample_sections(c.x, c.lanes, c.chord, c.pitch);
     ElementChunk out;
     element_chunk<false>(e, c, out);
     for (int i = 0; i < n; ++i) {
@@ -186,30 +207,27 @@ void BladeElementAerodynamics::bemt_grid_loads(const Eigen::Ref<const Eigen::Vec
     return;
   }
   const ElementConstants e =
-      make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
-                             cos_pitch_, *linear_polar_);
+      make_element_constants(air_density_, sin_pitch_, cos_pitch_, *linear_polar_);
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
     gather(stations, tangential, vertical, inflow, begin, n, c);
+    sample_sections(c.x, c.lanes, c.chord, c.pitch);
     // BEMT (D68): the annuli of bemt_section(), solved together, with their loads at φ.
-    // r_s and θ as bemt_section() makes them, inline (calling it per station costs 40–60 ns
-    // of the ≈ 600 ns call).
+    // r_s as bemt_section() makes it, inline (calling it per station costs 40–60 ns of the
+    // ≈ 600 ns call); θ and the local chord c(x) from sample_sections.
     const double tip_radius = rotor_radius() * (1.0 - blade_element_detail::kTipOffset);
-    double radius[kChunk], pitch[kChunk];
-    for (int i = 0; i < c.lanes; ++i) {
-      radius[i] = std::min(hub_radius_ + c.x[i], tip_radius);
-      pitch[i] = section_pitch(c.x[i]);
-    }
+    double radius[kChunk];
+    for (int i = 0; i < c.lanes; ++i) radius[i] = std::min(hub_radius_ + c.x[i], tip_radius);
     station_batch::BemtChunk chunk;
     chunk.size = n;
     chunk.radius = radius;
-    chunk.pitch = pitch;
+    chunk.pitch = c.pitch;
     chunk.tangential_speed = c.tangential;
     chunk.climb_speed = c.wind;
     chunk.num_blades = options_.num_blades;
     chunk.rotor_radius = rotor_radius();
-    chunk.chord = chord_;
+    chunk.chord = c.chord;
     chunk.air_density = air_density_;
     chunk.tip_loss = options_.tip_loss;
     chunk.angle_tolerance = kBemtTolerance;
@@ -261,7 +279,10 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
   const auto one_station = [&](Eigen::Index g) {
     SectionLoads by_wind;
     try {
-      add(g, element_by_wind(stations[g], tangential[g], vertical[g] + inflow, by_wind), by_wind);
+      add(g,
+          element_by_wind(section_geometry(stations[g]), tangential[g], vertical[g] + inflow,
+                          by_wind),
+          by_wind);
     } catch (const RunError& error) {
       rethrow_at_station(error, stations[g], hub_radius_ + stations[g]);
     }
@@ -270,12 +291,13 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
     for (Eigen::Index g = 0; g < size; ++g) one_station(g);
   } else {
     const ElementConstants e =
-        make_element_constants(air_density_, chord_, pitch_, options_.twist, length_, sin_pitch_,
-                               cos_pitch_, *linear_polar_);
+        make_element_constants(air_density_, sin_pitch_, cos_pitch_, *linear_polar_);
     for (Eigen::Index begin = 0; begin < size; begin += kChunk) {
       const int n = static_cast<int>(std::min<Eigen::Index>(kChunk, size - begin));
       ChunkSpeeds c;
       gather(stations, tangential, vertical, inflow, begin, n, c);
+      sample_sections(c.x, c.lanes, c.chord, c.pitch);
+      sample_sections(c.x, c.lanes, c.chord, c.pitch);
       ElementChunk out;
       element_chunk<true>(e, c, out);
       std::int64_t all_fine = 1;

@@ -42,7 +42,7 @@ struct BemtChunk {
   const double* climb_speed = nullptr;       ///< V_c [m/s]
   int num_blades = 1;                        ///< N_b [-]
   double rotor_radius = 0.0;                 ///< R [m]
-  double chord = 0.0;                        ///< c [m]
+  const double* chord = nullptr;             ///< c(x) [m], per station (the local solidity)
   double air_density = 0.0;                  ///< ρ_f [kg/m³] (> 0)
   bool tip_loss = true;                      ///< Prandtl's F_tip
   double angle_tolerance = 1e-13;            ///< [rad]

@@ -7,6 +7,8 @@
 #include <array>
 #include <memory>
 
+#include "rotorbeam/aero/spanwise_sections.hpp"
+
 namespace rotorbeam {
 
 class AerodynamicModel;
@@ -69,8 +71,12 @@ constexpr const char* to_string(PolarKind kind) {
 
 /// What, besides the polar, defines the blade-element model.
 struct BladeElementOptions {
-  int num_blades = 1;                   ///< N_b ≥ 1 [-]
-  double twist = 0.0;                   ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
+  int num_blades = 1;  ///< N_b ≥ 1 [-]
+  double twist = 0.0;  ///< α_tw(L) − α_tw(0), linear from root to tip [rad]
+  /// A blade table's chord, twist and polars along the span (D105)–(D107), replacing
+  /// AeroRotor::chord, `twist` (then 0) and the model's one polar where given. Empty: the
+  /// uniform blade. The flat plate refuses them.
+  SpanwiseSections sections;
   InflowKind inflow = InflowKind::bem;  ///< how v_i is found (a configuration's default)
   bool tip_loss = true;                 ///< Prandtl's tip loss (BEMT only)
   bool root_loss = false;               ///< Prandtl's root loss at the hub radius (BEMT only)
@@ -101,7 +107,8 @@ struct AeroRotor {
 };
 
 /// The model of that kind; the blade element with `options` and `polar` (null: the
-/// flat-plate polar). InputError for options the blade element refuses (blade_element.hpp).
+/// flat-plate polar). InputError for options the blade element refuses (blade_element.hpp),
+/// and for the flat plate with options.sections (it has one chord).
 std::unique_ptr<AerodynamicModel> make_aerodynamic_model(AerodynamicsKind kind,
                                                          const AeroRotor& rotor,
                                                          const BladeElementOptions& options = {},

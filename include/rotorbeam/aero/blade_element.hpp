@@ -1,7 +1,8 @@
 #pragma once
 // Blade-element aerodynamics with induced inflow inside the time simulation (docs/model.md
 // §13, (D65)–(D68) and (D70)–(D72)): the exact inflow angle, lift ⊥ and drag ∥ to the relative
-// wind, a polar behind polar.hpp, linear twist, N_b identical blades, and the induced velocity
+// wind, a polar behind polar.hpp, linear twist or a blade table's chord, twist and polars along
+// the span (spanwise_sections.hpp, (D105)–(D107)), N_b identical blades, and the induced velocity
 // from nothing, momentum theory for the whole disc (uniform) or BEMT per station. One final
 // class per inflow kind (blade_element_inflow.cpp), chosen by make_blade_element: the
 // evaluations do not ask which inflow they solve.
@@ -9,12 +10,14 @@
 #include <Eigen/Core>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "rotorbeam/aero/aerodynamic_model.hpp"
 #include "rotorbeam/aero/aerodynamics_factory.hpp"
 #include "rotorbeam/aero/bemt.hpp"
 #include "rotorbeam/aero/inflow_start.hpp"
 #include "rotorbeam/aero/polar.hpp"
+#include "rotorbeam/aero/spanwise_sections.hpp"
 
 namespace rotorbeam {
 
@@ -43,8 +46,8 @@ struct StationLoadBuffers {
   UniformInflowMemory* memory = nullptr;
 };
 
-/// A blade element of chord c at the section pitch α + α_tw(x) (D65), on the rotor of hub
-/// radius r and blade length L (disc area π(r + L)²), with the inflow of options.inflow. The
+/// A blade element of chord c(x) at the section pitch α + α_tw(x) (D65), (D105), on the rotor of
+/// hub radius r and blade length L (disc area π(r + L)²), with the inflow of options.inflow. The
 /// physics of the section is here; make_blade_element builds the final class of that inflow
 /// (blade_element_inflow.cpp), which implements the virtual evaluations below.
 class BladeElementAerodynamics : public AerodynamicModel {
@@ -97,14 +100,35 @@ class BladeElementAerodynamics : public AerodynamicModel {
   };
   virtual StationState station(double x, double tangential_speed, double vertical_speed) const = 0;
 
-  double section_pitch(double x) const { return pitch_ + options_.twist * x / length_; }  ///< [rad]
-  double rotor_radius() const { return hub_radius_ + length_; }                           ///< R [m]
-  double disc_area() const;  ///< π R² [m²]
+  /// The section at station x [m] from the root (D105): chord and pitch, and its polar, the
+  /// rotor's or the blend of the neighbouring stations' (D106). Copyable; the polars it refers
+  /// to are the model's.
+  struct SectionGeometry {
+    double chord = 0.0;             ///< c(x) [m]
+    double pitch = 0.0;             ///< α + α_tw(x) [rad]
+    const Polar* single = nullptr;  ///< the station's one polar; null: `blend`
+    BlendedPolar blend;             ///< the two stations' polars blended in span (D106)
+    const Polar& polar() const { return single ? *single : blend; }
+  };
+  /// Without sections: the constant chord, the linear twist and the rotor's polar. With them,
+  /// linear in the span fraction x/L between stations (held at the ends outside 0…1).
+  SectionGeometry section_geometry(double x) const {
+    if (options_.sections.empty()) {
+      return {chord_, pitch_ + options_.twist * x / length_, polar_.get(),
+              BlendedPolar(*polar_, *polar_, 0.0)};
+    }
+    return interpolated_section(x);
+  }
+  double section_pitch(double x) const { return section_geometry(x).pitch; }  ///< [rad]
+  double section_chord(double x) const { return section_geometry(x).chord; }  ///< [m]
+  double rotor_radius() const { return hub_radius_ + length_; }               ///< R [m]
+  double disc_area() const;                                                   ///< π R² [m²]
   const Polar& polar() const { return *polar_; }
   const BladeElementOptions& options() const { return options_; }
 
  protected:
-  /// InputError for N_b < 1, |α + twist| ≥ 90° anywhere on the blade, ρ_f ≤ 0 with inflow.
+  /// InputError for N_b < 1, |α + twist| ≥ 90° anywhere on the blade, ρ_f ≤ 0 with inflow,
+  /// sections that validate() refuses or given with a linear twist too.
   BladeElementAerodynamics(double air_density, double chord, double pitch, double hub_radius,
                            double length, std::shared_ptr<const Polar> polar,
                            const BladeElementOptions& options);
@@ -138,26 +162,35 @@ class BladeElementAerodynamics : public AerodynamicModel {
                        std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const;
 
  private:
-  /// The BEMT problem of station x at these section speeds (blade_element.cpp).
-  BemtSection bemt_section(double x, double tangential_speed, double vertical_speed) const;
+  /// section_geometry with sections: the stations' values interpolated (blade_element.cpp).
+  SectionGeometry interpolated_section(double x) const;
+  /// The chord c(x_i) [m] and pitch α + α_tw(x_i) [rad] at `lanes` stations x_i [m] (the
+  /// vectorized loops', blade_element_grid.cpp).
+  void sample_sections(const double* x, int lanes, double* chord, double* pitch) const;
+  /// The BEMT problem of station x of geometry g at these section speeds (blade_element.cpp).
+  BemtSection bemt_section(double x, const SectionGeometry& g, double tangential_speed,
+                           double vertical_speed) const;
   BemtOptions bemt_options(const BemtSection& section) const;
   /// Loads and their partials in (U_t, U_p) at a given vertical speed seen by the section
   /// (U_p + v_i): (D65)–(D66) without any inflow solve.
-  SectionLoads element(double x, double tangential_speed, double wind_speed,
+  SectionLoads element(const SectionGeometry& g, double tangential_speed, double wind_speed,
                        SectionLoadDerivatives* derivatives, StationState* state) const;
   /// The loads and their derivatives by the wind speed w = U_p + v_i alone (the uniform
   /// inflow's Newton slope), for U_t > 0 without atan2 and hypot.
-  SectionLoads element_by_wind(double x, double tangential_speed, double wind_speed,
+  SectionLoads element_by_wind(const SectionGeometry& g, double tangential_speed, double wind_speed,
                                SectionLoads& by_wind) const;
   /// The BEMT solve of the station from `warm_start` (updated) or from `continued`: φ [rad],
   /// the residual's partials at the last Newton iterate and the section values there
   /// (bemt.hpp).
-  BemtAngle bemt_angle(double x, double tangential_speed, double vertical_speed,
-                       InflowStart& warm_start, const BemtNewtonState* continued = nullptr) const;
+  BemtAngle bemt_angle(double x, const SectionGeometry& g, double tangential_speed,
+                       double vertical_speed, InflowStart& warm_start,
+                       const BemtNewtonState* continued = nullptr) const;
   /// The loads at a given inflow angle φ [rad] (D65)–(D66), W = U_t/cos φ.
-  SectionLoads element_at_angle(double x, double tangential_speed, double inflow_angle) const;
-  /// The same from sin φ, cos φ [-] and the polar at θ − φ (a BEMT solve's last evaluation).
-  SectionLoads element_at_angle(double tangential_speed, double sin_inflow_angle,
+  SectionLoads element_at_angle(const SectionGeometry& g, double tangential_speed,
+                                double inflow_angle) const;
+  /// The same for chord c [m] from sin φ, cos φ [-] and the polar at θ − φ (a BEMT solve's
+  /// last evaluation).
+  SectionLoads element_at_angle(double chord, double tangential_speed, double sin_inflow_angle,
                                 double cos_inflow_angle, const PolarCoefficients& c) const;
 
   /// One pass of the uniform inflow's Newton iteration (D70) at inflow v_i [m/s]: returns
@@ -178,9 +211,11 @@ class BladeElementAerodynamics : public AerodynamicModel {
   std::shared_ptr<const Polar> polar_;
   const LinearPolar* linear_polar_ = nullptr;  ///< polar_ when it is linear (inlined), else null
   BladeElementOptions options_;
+  /// The sections' polars per station, nulls resolved to polar_ (empty: polar_ everywhere).
+  std::vector<const Polar*> station_polars_;
   /// Whether the grid's loads and thrust_pass take the vectorized loops: the linear polar,
-  /// φ not forced to 0, and no root loss with BEMT (blade_element_grid.cpp). Set at
-  /// construction.
+  /// φ not forced to 0, no root loss with BEMT and no polars per station
+  /// (blade_element_grid.cpp). Set at construction.
   bool grid_vectorized_ = false;
 };
 
