@@ -7,6 +7,9 @@
 // instead walks back and forth along a short straight trajectory, x_k = x_0 + k h ẋ(x_0),
 // k = 0 … 15, h = 75 µs (half the automatic RK4 step of FD N = 21): consecutive calls differ as
 // the stages of a time step do. "cold" benchmarks time the first evaluation (fresh workspace).
+// "...-sections" cases give the same blade as a table of 5 stations along the span (chord,
+// twist: spanwise_sections.hpp, docs/model.md (D105)–(D107)); "-polars" also a polar per
+// station, blended in span (the one-station code).
 
 #include <benchmark/benchmark.h>
 
@@ -23,7 +26,24 @@ namespace {
 using rotorbeam::DiscretizationMethod;
 using rotorbeam::InflowKind;
 
-// 0: flat plate; 1–3: blade element with inflow none, uniform, bem (linear polar defaults).
+// 0: flat plate; 1–3: blade element with inflow none, uniform, bem (linear polar defaults);
+// 4–6: the same with sections along the span; 7: bem with sections and polars per station.
+constexpr int kModels = 8;
+// The same blade as a table of 5 stations (the paper's chord, no twist), so that the cases
+// compare like with like: what the sections cost, not what another blade costs. With
+// `polars`, 5 equal linear polars as separate objects: blended per station.
+rotorbeam::SpanwiseSections table_sections(bool polars) {
+  rotorbeam::SpanwiseSections s;
+  s.span_fraction = {0.0, 0.2, 0.5, 0.8, 1.0};
+  s.chord.assign(5, rotorbeam::Parameters{}.chord);  // [m]
+  s.twist.assign(5, 0.0);                            // [rad]
+  if (polars) {
+    for (int k = 0; k < 5; ++k) {
+      s.polars.push_back(std::make_shared<rotorbeam::LinearPolar>(5.73, 0.0, 0.01, 0.0, 1.0));
+    }
+  }
+  return s;
+}
 struct Setup {
   std::unique_ptr<rotorbeam::HubBeamSystem> system;
   Eigen::VectorXd x, u;
@@ -39,7 +59,8 @@ Setup setup(DiscretizationMethod method, int model) {
   o.modes = 1;
   if (model > 0) {
     o.aerodynamics = rotorbeam::AerodynamicsKind::blade_element;
-    o.blade_element.inflow = rotorbeam::kInflowKinds[model - 1];
+    o.blade_element.inflow = rotorbeam::kInflowKinds[model == 7 ? 2 : (model - 1) % 3];
+    if (model >= 4) o.blade_element.sections = table_sections(model == 7);
     o.polar = std::make_shared<rotorbeam::LinearPolar>(5.73, 0.0, 0.01, 0.0, 1.0);
   }
   Setup s{rotorbeam::make_discretization(p, o), {}, Eigen::VectorXd(2)};
@@ -85,11 +106,17 @@ void cold_derivative(benchmark::State& state, DiscretizationMethod method, int m
 }
 
 void register_all() {
-  const char* names[] = {"flat-plate", "blade-element-none", "blade-element-uniform",
-                         "blade-element-bem"};
+  const char* names[kModels] = {"flat-plate",
+                                "blade-element-none",
+                                "blade-element-uniform",
+                                "blade-element-bem",
+                                "blade-element-none-sections",
+                                "blade-element-uniform-sections",
+                                "blade-element-bem-sections",
+                                "blade-element-bem-sections-polars"};
   for (const auto method :
        {DiscretizationMethod::finite_difference, DiscretizationMethod::assumed_modes}) {
-    for (int model = 0; model < 4; ++model) {
+    for (int model = 0; model < kModels; ++model) {
       const std::string name =
           std::string("derivative/") +
           (method == DiscretizationMethod::finite_difference ? "fd21/" : "am1/") + names[model];

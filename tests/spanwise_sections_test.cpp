@@ -22,6 +22,7 @@
 #include "rotorbeam/aero/blade_element.hpp"
 #include "rotorbeam/aero/polar.hpp"
 #include "rotorbeam/errors.hpp"
+#include "rotorbeam/model/discretization.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -373,8 +374,10 @@ TEST(SpanwiseSections, LoadDerivativesMatchCentralDifferences) {
   }
 }
 
-// The grid's loops (per-station chord and pitch in the vectorized chunks, bemt_batch.cpp)
-// against the one-station code on a tapered, twisted blade, along warm-started evaluations.
+// The grid's loops (per-station chord and pitch in the vectorized chunks, bemt_batch.cpp),
+// sampled per pass (loads_on_grid) and kept in the workspace (grid_loads, sampled again when
+// the grid changes), against the one-station code on a tapered, twisted blade, along
+// warm-started evaluations.
 TEST(SpanwiseSections, GridLoadsEqualTheOneStationLoads) {
   SpanwiseSections s;
   s.span_fraction = {0.0, 0.2, 0.5, 0.8, 1.0};
@@ -389,18 +392,61 @@ TEST(SpanwiseSections, GridLoadsEqualTheOneStationLoads) {
     const auto model = make(options);
     const auto& blade = dynamic_cast<const BladeElementAerodynamics&>(*model);
     std::vector<InflowStart> grid_starts(kSize), station_starts(kSize);
-    std::vector<SectionLoads> loads(kSize);
+    std::vector<SectionLoads> loads(kSize), kept_loads(kSize);
+    const auto workspace = model->make_workspace(kSize);  // keeps the sections sampled
     for (int k = 0; k < 20; ++k) {
       const double t = 75e-6 * k;
-      const Grid grid = grid_at(80.0 * (1.0 + 0.02 * t), 0.3, t);
+      Grid grid = grid_at(80.0 * (1.0 + 0.02 * t), 0.3, t);
+      if (k >= 10) grid.x *= 0.97;  // another grid: the workspace samples again
       blade.loads_on_grid(grid.x, grid.tangential, grid.vertical, 0.0, grid_starts, loads);
+      model->grid_loads({grid.x, grid.weights, grid.tangential, grid.vertical, 0.3}, *workspace,
+                        kept_loads);
       for (int g = 0; g < kSize; ++g) {
         const SectionLoads e =
             blade.station_loads(grid.x[g], grid.tangential[g], grid.vertical[g], station_starts[g]);
         const double scale = std::abs(e.lift) + std::abs(e.drag);
         EXPECT_NEAR(loads[g].lift, e.lift, 1e-10 * scale) << "station " << g;
         EXPECT_NEAR(loads[g].drag, e.drag, 1e-10 * scale) << "station " << g;
+        EXPECT_NEAR(kept_loads[g].lift, e.lift, 1e-10 * scale) << "station " << g << ", " << k;
+        EXPECT_NEAR(kept_loads[g].drag, e.drag, 1e-10 * scale) << "station " << g << ", " << k;
       }
+    }
+  }
+}
+
+// The sections reach the beam through DiscretizationOptions::blade_element (the configuration
+// fills it): for both discretizations and every inflow, a uniform table gives the uniform
+// blade's x → ẋ to round-off, and a blade of twice the chord at the tip another one.
+TEST(SpanwiseSections, ReachTheBeamThroughTheDiscretizationOptions) {
+  const Parameters p;
+  for (const DiscretizationMethod method :
+       {DiscretizationMethod::finite_difference, DiscretizationMethod::assumed_modes}) {
+    for (const InflowKind inflow : kInflowKinds) {
+      SCOPED_TRACE(std::string(to_string(inflow)) +
+                   (method == DiscretizationMethod::assumed_modes ? ", AM" : ", FD"));
+      DiscretizationOptions o;
+      o.method = method;
+      o.nodes = 21;
+      o.modes = 2;
+      o.blade_element.inflow = inflow;
+      const auto uniform = make_discretization(p, o);
+      o.blade_element.sections.span_fraction = {0.0, 0.5, 1.0};
+      o.blade_element.sections.chord.assign(3, p.chord);
+      o.blade_element.sections.twist.assign(3, 0.0);
+      const auto tabled = make_discretization(p, o);
+      o.blade_element.sections.chord = {p.chord, p.chord, 2.0 * p.chord};
+      const auto tapered = make_discretization(p, o);
+      Eigen::VectorXd x = initial_state(*uniform, InitialConditions{});
+      x[state_index::kAngularVelocity] = 80.0;
+      x[state_index::kClimbRate] = 0.2;
+      const Eigen::Vector2d u(0.0, 0.7);
+      Eigen::VectorXd a(x.size()), b(x.size()), c(x.size());
+      uniform->derivative(x, u, a, *uniform->make_workspace());
+      tabled->derivative(x, u, b, *tabled->make_workspace());
+      tapered->derivative(x, u, c, *tapered->make_workspace());
+      EXPECT_LE((a - b).norm(), 1e-11 * a.norm());
+      // More chord outboard: other loads, another motion (the sections are not ignored).
+      EXPECT_GT((a - c).norm(), 1e-3 * a.norm());
     }
   }
 }

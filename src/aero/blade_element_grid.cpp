@@ -58,17 +58,25 @@ struct ChunkSpeeds {
   double x[kChunk], tangential[kChunk], wind[kChunk];
   double chord[kChunk], pitch[kChunk];
 };
-// Stations [begin, begin + n) of the grid into `c`, w = U_p + v_i, padded with the last.
+// Stations [begin, begin + n) of the grid into `c`, w = U_p + v_i, padded with the last; the
+// sections from `sampled` when given (else the caller samples them).
 void gather(const Eigen::Ref<const Eigen::VectorXd>& stations,
             const Eigen::Ref<const Eigen::VectorXd>& tangential,
             const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow, Eigen::Index begin,
-            int n, ChunkSpeeds& c) {
+            int n, const GridSections* sampled, ChunkSpeeds& c) {
   c.lanes = station_batch::padded(n);
   for (int i = 0; i < c.lanes; ++i) {
     const Eigen::Index g = begin + std::min(i, n - 1);
     c.x[i] = stations[g];
     c.tangential[i] = tangential[g];
     c.wind[i] = vertical[g] + inflow;
+  }
+  if (sampled) {
+    for (int i = 0; i < c.lanes; ++i) {
+      const auto g = static_cast<std::size_t>(begin + std::min(i, n - 1));
+      c.chord[i] = sampled->chord[g];
+      c.pitch[i] = sampled->pitch[g];
+    }
   }
 }
 
@@ -148,6 +156,27 @@ void BladeElementAerodynamics::sample_sections(const double* x, int lanes, doubl
   }
 }
 
+const GridSections* BladeElementAerodynamics::sampled_sections(
+    const Eigen::Ref<const Eigen::VectorXd>& stations, GridSections& kept) const {
+  if (options_.sections.empty()) return nullptr;
+  const auto size = static_cast<std::size_t>(stations.size());
+  if (kept.stations.size() != size || kept.chord.size() != size || kept.pitch.size() != size) {
+    return nullptr;  // not this grid's room: sampled per pass (no allocation)
+  }
+  bool same = true;
+  for (std::size_t g = 0; g < size; ++g) {
+    same &= kept.stations[g] == stations[static_cast<Eigen::Index>(g)];
+  }
+  if (!same) {
+    for (std::size_t g = 0; g < size; ++g) {
+      kept.stations[g] = stations[static_cast<Eigen::Index>(g)];
+    }
+    sample_sections(kept.stations.data(), static_cast<int>(size), kept.chord.data(),
+                    kept.pitch.data());
+  }
+  return &kept;
+}
+
 double blade_element_detail::lift_rate_sum(const Eigen::Ref<const Eigen::VectorXd>& tangential,
                                            const Eigen::Ref<const Eigen::VectorXd>& vertical,
                                            const StationLoadBuffers& buffers) {
@@ -165,8 +194,8 @@ double blade_element_detail::lift_rate_sum(const Eigen::Ref<const Eigen::VectorX
 void BladeElementAerodynamics::plain_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
                                                 const Eigen::Ref<const Eigen::VectorXd>& tangential,
                                                 const Eigen::Ref<const Eigen::VectorXd>& vertical,
-                                                double inflow,
-                                                std::span<SectionLoads> loads) const {
+                                                double inflow, std::span<SectionLoads> loads,
+                                                const GridSections* sampled) const {
   const auto size = static_cast<int>(stations.size());
   if (!grid_vectorized_) {
     for (int g = 0; g < size; ++g) {
@@ -180,8 +209,8 @@ void BladeElementAerodynamics::plain_grid_loads(const Eigen::Ref<const Eigen::Ve
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
-    gather(stations, tangential, vertical, inflow, begin, n, c);
-    sample_sections(c.x, c.lanes, c.chord, c.pitch);
+    gather(stations, tangential, vertical, inflow, begin, n, sampled, c);
+    if (!sampled) sample_sections(c.x, c.lanes, c.chord, c.pitch);
     ElementChunk out;
     element_chunk<false>(e, c, out);
     for (int i = 0; i < n; ++i) {
@@ -196,7 +225,8 @@ void BladeElementAerodynamics::bemt_grid_loads(const Eigen::Ref<const Eigen::Vec
                                                const Eigen::Ref<const Eigen::VectorXd>& tangential,
                                                const Eigen::Ref<const Eigen::VectorXd>& vertical,
                                                double inflow, std::span<InflowStart> warm_starts,
-                                               std::span<SectionLoads> loads) const {
+                                               std::span<SectionLoads> loads,
+                                               const GridSections* sampled) const {
   const auto size = static_cast<int>(stations.size());
   if (!grid_vectorized_) {
     for (int g = 0; g < size; ++g) {
@@ -211,8 +241,8 @@ void BladeElementAerodynamics::bemt_grid_loads(const Eigen::Ref<const Eigen::Vec
   for (int begin = 0; begin < size; begin += kChunk) {
     const int n = std::min(kChunk, size - begin);
     ChunkSpeeds c;
-    gather(stations, tangential, vertical, inflow, begin, n, c);
-    sample_sections(c.x, c.lanes, c.chord, c.pitch);
+    gather(stations, tangential, vertical, inflow, begin, n, sampled, c);
+    if (!sampled) sample_sections(c.x, c.lanes, c.chord, c.pitch);
     // BEMT (D68): the annuli of bemt_section(), solved together, with their loads at φ.
     // r_s as bemt_section() makes it, inline (calling it per station costs 40–60 ns of the
     // ≈ 600 ns call); θ and the local chord c(x) from sample_sections.
@@ -295,9 +325,8 @@ double BladeElementAerodynamics::thrust_pass(const Eigen::Ref<const Eigen::Vecto
     for (Eigen::Index begin = 0; begin < size; begin += kChunk) {
       const int n = static_cast<int>(std::min<Eigen::Index>(kChunk, size - begin));
       ChunkSpeeds c;
-      gather(stations, tangential, vertical, inflow, begin, n, c);
-      sample_sections(c.x, c.lanes, c.chord, c.pitch);
-      sample_sections(c.x, c.lanes, c.chord, c.pitch);
+      gather(stations, tangential, vertical, inflow, begin, n, buffers.sections, c);
+      if (!buffers.sections) sample_sections(c.x, c.lanes, c.chord, c.pitch);
       ElementChunk out;
       element_chunk<true>(e, c, out);
       std::int64_t all_fine = 1;

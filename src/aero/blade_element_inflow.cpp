@@ -14,14 +14,24 @@
 namespace rotorbeam {
 namespace {
 
+// No inflow: the sections sampled on the grid (D105), as every workspace below keeps them.
+class PlainWorkspace final : public AeroWorkspace {
+ public:
+  PlainWorkspace(const AerodynamicModel& owner, Eigen::Index grid_size)
+      : AeroWorkspace(owner, grid_size), sections(static_cast<std::size_t>(grid_size)) {}
+  GridSections sections;
+};
+
 // Uniform inflow (D70): the solve's scratch and what it keeps for its prediction (D70a).
 class UniformInflowWorkspace final : public AeroWorkspace {
  public:
   UniformInflowWorkspace(const AerodynamicModel& owner, Eigen::Index grid_size)
       : AeroWorkspace(owner, grid_size),
+        sections(static_cast<std::size_t>(grid_size)),
         by_inflow(static_cast<std::size_t>(grid_size)),
         lift_rate_tangential(static_cast<std::size_t>(grid_size)),
         lift_rate_vertical(static_cast<std::size_t>(grid_size)) {}
+  GridSections sections;
   std::vector<SectionLoads> by_inflow;  ///< ∂(ℓ, d, f_n)/∂v_i per station [N·s/m²]
   std::vector<double> lift_rate_tangential, lift_rate_vertical;  ///< W ∂ℓ/∂U [N·s/m]
   UniformInflowMemory memory;
@@ -31,7 +41,10 @@ class UniformInflowWorkspace final : public AeroWorkspace {
 class BemtWorkspace final : public AeroWorkspace {
  public:
   BemtWorkspace(const AerodynamicModel& owner, Eigen::Index grid_size)
-      : AeroWorkspace(owner, grid_size), starts(static_cast<std::size_t>(grid_size)) {}
+      : AeroWorkspace(owner, grid_size),
+        sections(static_cast<std::size_t>(grid_size)),
+        starts(static_cast<std::size_t>(grid_size)) {}
+  GridSections sections;
   std::vector<InflowStart> starts;
 };
 
@@ -41,7 +54,7 @@ class BladeElementWithInflow final : public BladeElementAerodynamics {
   static constexpr bool kUniform = kInflow == InflowKind::uniform;
   using Workspace =
       std::conditional_t<kBemt, BemtWorkspace,
-                         std::conditional_t<kUniform, UniformInflowWorkspace, AeroWorkspace>>;
+                         std::conditional_t<kUniform, UniformInflowWorkspace, PlainWorkspace>>;
 
  public:
   BladeElementWithInflow(double air_density, double chord, double pitch, double hub_radius,
@@ -103,18 +116,20 @@ class BladeElementWithInflow final : public BladeElementAerodynamics {
     check_workspace(workspace, speeds, loads.size());
     // Made by make_workspace() above (check_workspace: this model's own).
     auto& ws = static_cast<Workspace&>(workspace);
+    const GridSections* sampled = sampled_sections(speeds.stations, ws.sections);
     if constexpr (kUniform) {
       // From the last solve's prediction (its answer if the memory is empty); the solve
       // leaves the loads at v_i in `loads`.
-      return uniform_inflow(
-          speeds.stations, speeds.weights, speeds.tangential, speeds.vertical, speeds.climb_rate,
-          ws.memory.last.induced_velocity,
-          {loads, ws.by_inflow, ws.lift_rate_tangential, ws.lift_rate_vertical, &ws.memory});
+      return uniform_inflow(speeds.stations, speeds.weights, speeds.tangential, speeds.vertical,
+                            speeds.climb_rate, ws.memory.last.induced_velocity,
+                            {loads, ws.by_inflow, ws.lift_rate_tangential, ws.lift_rate_vertical,
+                             &ws.memory, sampled});
     } else if constexpr (kBemt) {
-      bemt_grid_loads(speeds.stations, speeds.tangential, speeds.vertical, 0.0, ws.starts, loads);
+      bemt_grid_loads(speeds.stations, speeds.tangential, speeds.vertical, 0.0, ws.starts, loads,
+                      sampled);
       return {};
     } else {
-      plain_grid_loads(speeds.stations, speeds.tangential, speeds.vertical, 0.0, loads);
+      plain_grid_loads(speeds.stations, speeds.tangential, speeds.vertical, 0.0, loads, sampled);
       return {};
     }
   }

@@ -8,6 +8,7 @@
 // evaluations do not ask which inflow they solve.
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -35,6 +36,16 @@ struct UniformInflowMemory {
   double lift_rate_sum = 0.0;
 };
 
+/// A blade's sections sampled once on a load grid (D105): c(x_g) [m] and α + α_tw(x_g) [rad]
+/// at the stations x_g [m] they were sampled for. The time loop's workspace keeps them, so
+/// that an evaluation only checks that the grid is the same (BladeElementAerodynamics::
+/// sampled_sections). Sized once; NaN stations: not sampled yet.
+struct GridSections {
+  explicit GridSections(std::size_t size = 0)
+      : stations(size, std::numeric_limits<double>::quiet_NaN()), chord(size), pitch(size) {}
+  std::vector<double> stations, chord, pitch;
+};
+
 /// The caller's room for the per-station loads at the solved uniform inflow and their
 /// derivatives by the inflow (scratch of the solve), each of the size of the load grid.
 struct StationLoadBuffers {
@@ -44,6 +55,8 @@ struct StationLoadBuffers {
   /// W_g ∂ℓ/∂U_t and W_g ∂ℓ/∂U_p per station [N·s/m], and its answer.
   std::span<double> lift_rate_tangential, lift_rate_vertical;
   UniformInflowMemory* memory = nullptr;
+  /// Optional: the sections sampled on this grid (null: sampled per pass).
+  const GridSections* sections = nullptr;
 };
 
 /// A blade element of chord c(x) at the section pitch α + α_tw(x) (D65), (D105), on the rotor of
@@ -151,15 +164,22 @@ class BladeElementAerodynamics : public AerodynamicModel {
                                                        InflowStart& warm_start) const;
   StationState bemt_station(double x, double tangential_speed, double vertical_speed) const;
 
-  // --- The grid (blade_element_grid.cpp): loads_on_grid without and with BEMT.
+  /// With sections: `kept` sampled on `stations` (again only when they changed; no
+  /// allocation when its size is the grid's), else null (the loops' inline constant chord and
+  /// linear twist are cheaper than a copy).
+  const GridSections* sampled_sections(const Eigen::Ref<const Eigen::VectorXd>& stations,
+                                       GridSections& kept) const;
+  // --- The grid (blade_element_grid.cpp): loads_on_grid without and with BEMT, with the
+  // sections `sampled` on these stations (sampled_sections) or, null, sampled per chunk.
   void plain_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
                         const Eigen::Ref<const Eigen::VectorXd>& tangential,
                         const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
-                        std::span<SectionLoads> loads) const;
+                        std::span<SectionLoads> loads, const GridSections* sampled = nullptr) const;
   void bemt_grid_loads(const Eigen::Ref<const Eigen::VectorXd>& stations,
                        const Eigen::Ref<const Eigen::VectorXd>& tangential,
                        const Eigen::Ref<const Eigen::VectorXd>& vertical, double inflow,
-                       std::span<InflowStart> warm_starts, std::span<SectionLoads> loads) const;
+                       std::span<InflowStart> warm_starts, std::span<SectionLoads> loads,
+                       const GridSections* sampled = nullptr) const;
 
  private:
   /// section_geometry with sections: the stations' values interpolated (blade_element.cpp).
