@@ -229,6 +229,10 @@ struct Case {
   bool stiffening = false;  ///< centrifugal stiffening (docs/model.md §11)
   /// Blade elements with this inflow (docs/model.md §13); unset: the paper's flat plate.
   std::optional<InflowKind> inflow = std::nullopt;
+  /// A tapered, twisted blade table along the span (docs/model.md (D105)–(D107)), with a
+  /// polar per station (the one-station code) when `station_polars`.
+  bool sections = false;
+  bool station_polars = false;
 };
 
 void PrintTo(const Case& c, std::ostream* out) {
@@ -239,7 +243,8 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return (info.param.method == DiscretizationMethod::finite_difference ? "FiniteDifferenceN"
                                                                        : "AssumedModesN") +
          std::to_string(info.param.size) + (info.param.stiffening ? "Stiffened" : "") +
-         (info.param.inflow ? std::string("BladeElement") + to_string(*info.param.inflow) : "");
+         (info.param.inflow ? std::string("BladeElement") + to_string(*info.param.inflow) : "") +
+         (info.param.sections ? "Sections" : "") + (info.param.station_polars ? "Polars" : "");
 }
 
 std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
@@ -257,6 +262,16 @@ std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
     options.blade_element.inflow = *c.inflow;
     options.blade_element.num_blades = 3;  // the N_b-blade hub terms too (docs/model.md (D74))
     options.polar = std::make_shared<LinearPolar>(5.73, 0.0, 0.01, 0.0, 1.0);
+  }
+  if (c.sections) {
+    SpanwiseSections& s = options.blade_element.sections;
+    s.span_fraction = {0.0, 0.3, 0.7, 1.0};
+    s.chord = {0.035, 0.03, 0.022, 0.015};  // [m]
+    s.twist = {0.06, 0.03, 0.0, -0.02};     // [rad]
+    if (c.station_polars) {
+      s.polars = {std::make_shared<LinearPolar>(6.0, 0.0, 0.01, 0.0, 1.0), nullptr, nullptr,
+                  std::make_shared<LinearPolar>(5.5, 0.0, 0.012, 0.0, 1.2)};
+    }
   }
   return make_discretization(parameters, options);
 }
@@ -428,18 +443,22 @@ TEST_P(NoAllocationTest, SimulateAllocatesNothingPerStep) {
 
 INSTANTIATE_TEST_SUITE_P(
     BothDiscretizations, NoAllocationTest,
-    ::testing::Values(Case{DiscretizationMethod::finite_difference, 21},
-                      Case{DiscretizationMethod::finite_difference, 81},
-                      Case{DiscretizationMethod::assumed_modes, 1},
-                      Case{DiscretizationMethod::assumed_modes, 20},
-                      Case{DiscretizationMethod::finite_difference, 21, true},
-                      Case{DiscretizationMethod::finite_difference, 81, true},
-                      Case{DiscretizationMethod::assumed_modes, 1, true},
-                      Case{DiscretizationMethod::assumed_modes, 20, true},
-                      Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::uniform},
-                      Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::bem},
-                      Case{DiscretizationMethod::assumed_modes, 1, false, InflowKind::uniform},
-                      Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem}),
+    ::testing::Values(
+        Case{DiscretizationMethod::finite_difference, 21},
+        Case{DiscretizationMethod::finite_difference, 81},
+        Case{DiscretizationMethod::assumed_modes, 1}, Case{DiscretizationMethod::assumed_modes, 20},
+        Case{DiscretizationMethod::finite_difference, 21, true},
+        Case{DiscretizationMethod::finite_difference, 81, true},
+        Case{DiscretizationMethod::assumed_modes, 1, true},
+        Case{DiscretizationMethod::assumed_modes, 20, true},
+        Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::uniform},
+        Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::bem},
+        Case{DiscretizationMethod::assumed_modes, 1, false, InflowKind::uniform},
+        Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem},
+        Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::none, true},
+        Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::uniform, true},
+        Case{DiscretizationMethod::finite_difference, 21, true, InflowKind::bem, true},
+        Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem, true, true}),
     case_name);
 
 // --- Positive controls: the checks above would see an allocation if there were one. ------
