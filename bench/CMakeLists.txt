@@ -47,3 +47,10 @@ add_executable(riccati_differential_benchmark riccati_differential_benchmark.cpp
 target_link_libraries(riccati_differential_benchmark PRIVATE rotorbeam::care rotorbeam::care_json benchmark::benchmark)
 target_compile_definitions(riccati_differential_benchmark PRIVATE ROTORBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(riccati_differential_benchmark PRIVATE -Wall -Wextra -Wpedantic)
+# The control update of each controller mode (SDRE, finite horizon, scheduled LQR) along the
+# FD N = 21 closed loop, and its real-time factor (bench/controller_modes_benchmark.cpp;
+# docs/performance.md, "Controller modes").
+add_executable(controller_modes_benchmark controller_modes_benchmark.cpp)
+target_link_libraries(controller_modes_benchmark PRIVATE rotorbeam benchmark::benchmark)
+target_compile_definitions(controller_modes_benchmark PRIVATE ROTORBEAM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(controller_modes_benchmark PRIVATE -Wall -Wextra -Wpedantic)

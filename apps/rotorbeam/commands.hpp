@@ -20,7 +20,8 @@ void add_init_command(CLI::App& app);       ///< init_command.cpp: a commented c
 /// Draws the figures of the run in `run_directory` into `out` (plot_command.cpp): InputError
 /// if the directory holds no run (timeseries.csv), RunError if the drawing fails.
 void plot_run(const std::filesystem::path& run_directory, const std::filesystem::path& out);
-void add_sweep_command(CLI::App& app);  ///< sweep_command.cpp: sweep, sweep-report
-void add_hover_command(CLI::App& app);  ///< hover_command.cpp: hover performance
+void add_sweep_command(CLI::App& app);    ///< sweep_command.cpp: sweep, sweep-report
+void add_hover_command(CLI::App& app);    ///< hover_command.cpp: hover performance
+void add_compare_command(CLI::App& app);  ///< compare_command.cpp: compare-controllers
 
 }  // namespace rotorbeam::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", version, "Version, git commit, compiler, LAPACK and SLICOT");
   rotorbeam::cli::add_sweep_command(app);
   rotorbeam::cli::add_hover_command(app);
+  rotorbeam::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

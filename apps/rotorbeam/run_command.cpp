@@ -83,7 +83,8 @@ void run(const RunArguments& arguments) {
   // Progress on stderr: rewritten in place on a terminal, a plain line every few seconds
   // in a pipe, nothing with --quiet.
   ProgressDisplay display(progress_style_for(stderr, arguments.quiet), stderr, "run",
-                          config.control.mode == ControlMode::sdre);
+                          config.control.mode == ControlMode::sdre ||
+                              config.control.mode == ControlMode::finite_horizon);
   hooks.observer = [&display](const SimulationProgress& progress) { display.update(progress); };
   const RunOutcome outcome = [&] {
     try {

@@ -376,6 +376,7 @@ void validate(Draft& draft) {
   require_finite("initial.climb_rate", initial.climb_rate, "m/s");
   require_finite("initial.angle_deg", initial.angle / kDegree, "deg");
   require_finite("initial.angular_velocity", initial.angular_velocity, "rad/s");
+  config.control.validate_reference(initial.angular_velocity);
   const double length = config.parameters.length;
   if (initial.tip_deflection) {
     require_finite("initial.tip_deflection", *initial.tip_deflection, "m");
@@ -411,7 +412,14 @@ void validate(Draft& draft) {
                               " is ignored: the flat-plate aerodynamics model one blade; "
                               "aerodynamics.model = \"blade-element\" has N_b blades");
   }
-  if (config.control.mode == ControlMode::sdre) {
+  if (config.control.mode == ControlMode::finite_horizon && config.control.final_time > 0.0 &&
+      config.control.final_time > time.end) {
+    config.warnings.push_back("control.final_time = " + format_number(config.control.final_time) +
+                              " s is past time.end = " + format_number(time.end) +
+                              " s: the run ends before the manoeuvre does");
+  }
+  if (config.control.mode == ControlMode::sdre ||
+      config.control.mode == ControlMode::finite_horizon) {
     for (double t : config.control.export_riccati_at) {
       if (t > time.end) {
         config.warnings.push_back("control.export_riccati_at: " + format_number(t) +

@@ -280,10 +280,11 @@ const std::vector<KeyEntry>& key_table() {
                  },
                  {}});
     // [control]
-    t.push_back(
-        choice({"control.mode", "", "\"open-loop\"",
-                "constant inputs, the SDRE speed controller, or the PD law on the hub angle"},
-               ROTORBEAM_OPTION(control.mode), kControlModes));
+    t.push_back(choice(
+        {"control.mode", "", "\"open-loop\"",
+         "constant inputs, the SDRE speed controller, the PD law on the hub angle, LQR gains "
+         "scheduled on the spin rate, or the finite-horizon Riccati controller"},
+        ROTORBEAM_OPTION(control.mode), kControlModes));
     t.push_back(number({"control.torque", "N·m", "0.0", "open loop: constant hub torque T"},
                        ROTORBEAM_OPTION(control.torque)));
     t.push_back(number({"control.force", "N", "0.0", "open loop: constant vertical hub force F"},
@@ -297,6 +298,15 @@ const std::vector<KeyEntry>& key_table() {
     t.push_back(
         choice({"control.inputs", "", "\"torque\"", "SDRE: the inputs it acts on (paper eq. 39)"},
                ROTORBEAM_OPTION(control.inputs), kControlInputs));
+    t.push_back(number({"control.climb_rate_ref", "m/s", "0.0",
+                        "force+torque: a climb-rate step of the reference ḣ_d, from climb_start "
+                        "to climb_end, hover before and after; 0 = hover throughout"},
+                       ROTORBEAM_OPTION(control.climb_rate_ref)));
+    t.push_back(number({"control.climb_start", "s", "0.0", "force+torque: when the climb starts"},
+                       ROTORBEAM_OPTION(control.climb_start)));
+    t.push_back(number({"control.climb_end", "s", "0.0",
+                        "force+torque: when the climb ends and the hub hovers again; 0 = never"},
+                       ROTORBEAM_OPTION(control.climb_end)));
     t.push_back(number({"control.q_angle", "1/rad^2", "1e5", "SDRE weight on ξ = ∫(θ̇ − ω_d) dt"},
                        ROTORBEAM_OPTION(control.q_angle)));
     t.push_back(number({"control.q_speed", "s^2/rad^2", "1e6", "SDRE weight on θ̇ − ω_d"},
@@ -308,11 +318,11 @@ const std::vector<KeyEntry>& key_table() {
                         "SDRE weight on each beam velocity (or on ∫v̇²/L)"},
                        ROTORBEAM_OPTION(control.q_deflection_rate)));
     t.push_back(
-        number({"control.q_height", "1/m^2", "1e5", "SDRE weight on h − h(0), force+torque only"},
+        number({"control.q_height", "1/m^2", "1e5", "SDRE weight on h − h_d, force+torque only"},
                ROTORBEAM_OPTION(control.q_height)));
-    t.push_back(
-        number({"control.q_climb_rate", "s^2/m^2", "2.5e4", "SDRE weight on ḣ, force+torque only"},
-               ROTORBEAM_OPTION(control.q_climb_rate)));
+    t.push_back(number(
+        {"control.q_climb_rate", "s^2/m^2", "2.5e4", "SDRE weight on ḣ − ḣ_d, force+torque only"},
+        ROTORBEAM_OPTION(control.q_climb_rate)));
     t.push_back(number({"control.r_torque", "1/(N·m)^2", "200.0", "SDRE weight R on the torque T"},
                        ROTORBEAM_OPTION(control.r_torque)));
     t.push_back(number({"control.r_force", "1/N^2", "200.0", "SDRE weight R on the force F"},
@@ -323,6 +333,24 @@ const std::vector<KeyEntry>& key_table() {
     t.push_back(number(
         {"control.pd_kd", "N·m·s/rad", "150.0", "PD: gain k_d on the spin rate error ω_d − θ̇"},
         ROTORBEAM_OPTION(control.pd_kd)));
+    t.push_back({{"control.schedule_speeds", "rad/s", "[]",
+                  "lqr-scheduled: the spin rates (increasing) at whose trims LQR gains are "
+                  "designed; they must cover the reference ω_d(t)"},
+                 [](const toml::node& node, const std::string& key, Draft& draft) {
+                   draft.config.control.schedule_speeds = read_number_list(node, key);
+                 },
+                 [](const RunConfig& c) { return nlohmann::json(c.control.schedule_speeds); },
+                 {}});
+    t.push_back(number({"control.horizon", "s", "0.0",
+                        "finite-horizon: receding horizon T, re-solved at every update; 0 = none"},
+                       ROTORBEAM_OPTION(control.horizon)));
+    t.push_back(number({"control.final_time", "s", "0.0",
+                        "finite-horizon: the time t_f at which a fixed-time manoeuvre ends "
+                        "(horizon t_f − t); 0 = none"},
+                       ROTORBEAM_OPTION(control.final_time)));
+    t.push_back(number({"control.q_final_scale", "", "1.0",
+                        "finite-horizon: terminal weight Q_f = q_final_scale · Q"},
+                       ROTORBEAM_OPTION(control.q_final_scale)));
     t.push_back(choice({"control.beam_weighting", "", "\"per-coordinate\"",
                         "SDRE: beam weights per coordinate (the paper's) or on the integrals"},
                        ROTORBEAM_OPTION(control.beam_weighting), kBeamWeightings));

@@ -1,6 +1,8 @@
 #include "rotorbeam/control/controller_factory.hpp"
 
+#include "rotorbeam/control/finite_horizon_controller.hpp"
 #include "rotorbeam/control/pd_controller.hpp"
+#include "rotorbeam/control/scheduled_lqr_controller.hpp"
 
 namespace rotorbeam {
 
@@ -26,8 +28,17 @@ std::unique_ptr<Controller> make_controller(const ControlOptions& control,
                              model_options.modes == plant_discretization.modes;
   std::unique_ptr<Dynamics> model;
   if (!same_as_plant) model = make_discretization(parameters, model_options);
-  return std::make_unique<SdreController>(control, plant, std::move(model),
-                                          initial_state(plant, initial), std::move(export_sink));
+  const Eigen::VectorXd x0 = initial_state(plant, initial);
+  if (control.mode == ControlMode::lqr_scheduled) {
+    control.validate_reference(initial.angular_velocity);
+    return std::make_unique<ScheduledLqrController>(control, plant, std::move(model), x0);
+  }
+  if (control.mode == ControlMode::finite_horizon) {
+    return std::make_unique<FiniteHorizonController>(control, plant, std::move(model), x0,
+                                                     std::move(export_sink));
+  }
+  return std::make_unique<SdreController>(control, plant, std::move(model), x0,
+                                          std::move(export_sink));
 }
 
 }  // namespace rotorbeam

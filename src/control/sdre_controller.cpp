@@ -118,37 +118,94 @@ SdreDesign SdreController::design(double time,
 
 SdreDesign SdreController::design(double time, const Eigen::Ref<const Eigen::VectorXd>& plant_state,
                                   DynamicsWorkspace& model_workspace) const {
-  const int nx = model_->num_states();
-  const Eigen::Index nz = static_cast<Eigen::Index>(z_indices_.size());
-  const Eigen::Index nu = static_cast<Eigen::Index>(input_columns_.size());
   SdreDesign d;
   d.time = time;
   d.omega_ref = reference_speed(time);
-  d.model_state.resize(nx);
+  d.climb_rate_ref = options_.climb_rate_reference(time);
+  d.height_ref = initial_height_ + options_.height_reference_offset(time);
+  d.model_state.resize(model_->num_states());
   map_to_model(plant_state, d.model_state);
+  // d/dt (θ̇ − ω_d) = θ̈ − ω̇_d while the reference ramps.
+  const double omega_rate = options_.ramp_time > 0.0 && time < options_.ramp_time
+                                ? (options_.omega_ref - initial_speed_) / options_.ramp_time
+                                : 0.0;
+  Eigen::VectorXd trim_state, feedforward_full;
+  trim_and_error(reference_angle(time), d, trim_state, feedforward_full, model_workspace);
+  linearize(trim_state, feedforward_full, omega_rate, d, model_workspace);
+  return d;
+}
 
-  // 1. Trim (with [F, T] at ḣ = 0, since ḣ is then part of z).
-  const double trim_climb_rate = force_and_torque_ ? 0.0 : d.model_state[state_index::kClimbRate];
+SdreDesign SdreController::design_at_trim(double speed) const {
+  const std::unique_ptr<DynamicsWorkspace> workspace = model_->make_workspace();
+  SdreDesign d;
+  d.omega_ref = speed;
+  d.height_ref = initial_height_;
+  // The hover trim at `speed`: θ̇ = ω, c = c*, ċ = 0, h = h(0), ḣ = 0, θ = θ(0) (ξ = 0).
+  TrimState trim;
+  model_->trim(speed, 0.0, force_and_torque_, trim, *workspace);
+  d.model_state = Eigen::VectorXd::Zero(model_->num_states());
+  d.model_state[state_index::kHeight] = initial_height_;
+  d.model_state[state_index::kAngle] = initial_angle_;
+  d.model_state[state_index::kAngularVelocity] = speed;
+  for (int k = 0; k < model_->num_beam_coordinates(); ++k)
+    d.model_state[state_index::beam_coordinate(k)] = trim.beam_coordinates[k];
+  Eigen::VectorXd trim_state, feedforward_full;
+  trim_and_error(initial_angle_, d, trim_state, feedforward_full, *workspace);
+  linearize(trim_state, feedforward_full, 0.0, d, *workspace);
+  return d;
+}
+
+void SdreController::error_state(double time, const Eigen::Ref<const Eigen::VectorXd>& plant_state,
+                                 Eigen::VectorXd& z, Eigen::VectorXd& feedforward) {
+  SdreDesign d;
+  d.time = time;
+  d.omega_ref = reference_speed(time);
+  d.climb_rate_ref = options_.climb_rate_reference(time);
+  d.height_ref = initial_height_ + options_.height_reference_offset(time);
+  d.model_state.resize(model_->num_states());
+  map_to_model(plant_state, d.model_state);
+  Eigen::VectorXd trim_state, feedforward_full;
+  trim_and_error(reference_angle(time), d, trim_state, feedforward_full, *model_workspace_);
+  z = std::move(d.z);
+  feedforward.resize(static_cast<Eigen::Index>(input_columns_.size()));
+  for (std::size_t j = 0; j < input_columns_.size(); ++j)
+    feedforward[static_cast<Eigen::Index>(j)] = feedforward_full[input_columns_[j]];
+}
+
+void SdreController::trim_and_error(double theta_ref, SdreDesign& d, Eigen::VectorXd& trim_state,
+                                    Eigen::VectorXd& feedforward_full,
+                                    DynamicsWorkspace& model_workspace) const {
+  const Eigen::Index nz = static_cast<Eigen::Index>(z_indices_.size());
+  // 1. Trim at ω_d (with [F, T] at the reference ḣ_d, since ḣ is then part of z).
+  const double trim_climb_rate =
+      force_and_torque_ ? d.climb_rate_ref : d.model_state[state_index::kClimbRate];
   model_->trim(d.omega_ref, trim_climb_rate, force_and_torque_, d.trim, model_workspace);
-  Eigen::VectorXd feedforward_full(input_index::kCount);
+  feedforward_full.resize(input_index::kCount);
   feedforward_full << d.trim.force, d.trim.torque;
 
   // 2. z, and the state x*(at z = 0) it is measured from.
-  Eigen::VectorXd trim_state = d.model_state;
-  trim_state[state_index::kAngle] = reference_angle(time);
+  trim_state = d.model_state;
+  trim_state[state_index::kAngle] = theta_ref;
   trim_state[state_index::kAngularVelocity] = d.omega_ref;
   for (int k = 0; k < model_->num_beam_coordinates(); ++k) {
     trim_state[state_index::beam_coordinate(k)] = d.trim.beam_coordinates[k];
     trim_state[state_index::beam_velocity(k)] = 0.0;
   }
   if (force_and_torque_) {
-    trim_state[state_index::kHeight] = initial_height_;
-    trim_state[state_index::kClimbRate] = 0.0;
+    trim_state[state_index::kHeight] = d.height_ref;
+    trim_state[state_index::kClimbRate] = d.climb_rate_ref;
   }
   d.z.resize(nz);
   for (Eigen::Index i = 0; i < nz; ++i)
     d.z[i] = d.model_state[z_indices_[i]] - trim_state[z_indices_[i]];
+}
 
+void SdreController::linearize(const Eigen::VectorXd& trim_state,
+                               const Eigen::VectorXd& feedforward_full, double omega_rate,
+                               SdreDesign& d, DynamicsWorkspace& model_workspace) const {
+  const int nx = model_->num_states();
+  const Eigen::Index nz = static_cast<Eigen::Index>(z_indices_.size());
+  const Eigen::Index nu = static_cast<Eigen::Index>(input_columns_.size());
   // 3. A(z): the Jacobian of the model's dynamics in the z coordinates, averaged along the
   // segment from x* to x (secant) or taken at x (pointwise).
   Eigen::MatrixXd jacobian(nx, nx);
@@ -173,10 +230,8 @@ SdreDesign SdreController::design(double time, const Eigen::Ref<const Eigen::Vec
   d.phi.resize(nz);
   for (Eigen::Index i = 0; i < nz; ++i) d.phi[i] = derivative[z_indices_[i]];
   d.phi[force_and_torque_ ? 2 : 0] -= d.omega_ref;
-  // d/dt (θ̇ − ω_d) = θ̈ − ω̇_d while the reference ramps.
-  if (options_.ramp_time > 0.0 && time < options_.ramp_time) {
-    d.phi[force_and_torque_ ? 3 : 1] -= (options_.omega_ref - initial_speed_) / options_.ramp_time;
-  }
+  if (force_and_torque_) d.phi[0] -= d.climb_rate_ref;  // d/dt (h − h_d) = ḣ − ḣ_d
+  d.phi[force_and_torque_ ? 3 : 1] -= omega_rate;
 
   // B(x) = [0; M(q)⁻¹ B_q] at the measured state.
   Eigen::MatrixXd input_matrix(nx, input_index::kCount);
@@ -193,12 +248,22 @@ SdreDesign SdreController::design(double time, const Eigen::Ref<const Eigen::Vec
   for (Eigen::Index j = 0; j < nu; ++j) {
     d.R(j, j) = input_columns_[j] == input_index::kTorque ? options_.r_torque : options_.r_force;
   }
-  return d;
 }
 
 void SdreController::update(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
                             Eigen::Ref<Eigen::VectorXd> input) {
-  const SdreDesign d = design(time, state, *model_workspace_);
+  const SdreDesign& d = solve(time, state);
+  apply_feedback(d.feedforward, riccati_.K, d.z, input);
+  if (first_update_time_ < 0.0) {
+    first_update_time_ = time;
+    if (options_.rate_hz > 0.0) check_sampled_loop(d.A, d.B, riccati_.K);
+  }
+}
+
+const SdreDesign& SdreController::solve(double time,
+                                        const Eigen::Ref<const Eigen::VectorXd>& state) {
+  last_design_ = design(time, state, *model_workspace_);
+  const SdreDesign& d = last_design_;
 
   const auto start = std::chrono::steady_clock::now();
   const bool cold = !have_solution_ || options_.riccati == RiccatiUpdate::direct;
@@ -253,12 +318,20 @@ void SdreController::update(double time, const Eigen::Ref<const Eigen::VectorXd>
   }
   have_solution_ = true;
   worst_residual_ = std::max(worst_residual_, riccati_.relative_residual);
+  while (!pending_exports_.empty() && time >= pending_exports_.front() - 1e-12) {
+    if (export_sink_) export_sink_(d.time, d.A, d.B, d.R, d.Q);
+    pending_exports_.erase(pending_exports_.begin());
+  }
+  return d;
+}
 
-  const Eigen::VectorXd feedback = -riccati_.K * d.z;
+void SdreController::apply_feedback(const Eigen::VectorXd& feedforward, const Eigen::MatrixXd& K,
+                                    const Eigen::VectorXd& z, Eigen::Ref<Eigen::VectorXd> input) {
+  const Eigen::VectorXd feedback = -K * z;
   input.setZero();
   for (std::size_t j = 0; j < input_columns_.size(); ++j) {
     input[input_columns_[j]] =
-        d.feedforward[static_cast<Eigen::Index>(j)] + feedback[static_cast<Eigen::Index>(j)];
+        feedforward[static_cast<Eigen::Index>(j)] + feedback[static_cast<Eigen::Index>(j)];
   }
   if (options_.torque_limit > 0.0 &&
       std::abs(input[input_index::kTorque]) > options_.torque_limit) {
@@ -266,31 +339,24 @@ void SdreController::update(double time, const Eigen::Ref<const Eigen::VectorXd>
     ++saturated_updates_;
   }
   max_abs_torque_ = std::max(max_abs_torque_, std::abs(input[input_index::kTorque]));
-
-  if (first_update_time_ < 0.0) {
-    first_update_time_ = time;
-    if (options_.rate_hz > 0.0) check_sampled_loop(d);
-  }
-  while (!pending_exports_.empty() && time >= pending_exports_.front() - 1e-12) {
-    if (export_sink_) export_sink_(d.time, d.A, d.B, d.R, d.Q);
-    pending_exports_.erase(pending_exports_.begin());
-  }
+  max_abs_force_ = std::max(max_abs_force_, std::abs(input[input_index::kForce]));
 }
 
 // A slow control rate holds u = −K z(t_k) over T = 1/rate. At the design point the sampled
 // loop is z_{k+1} = (e^{AT} − Γ K) z_k, Γ = ∫₀ᵀ e^{As} ds B; it must have spectral radius < 1.
-void SdreController::check_sampled_loop(const SdreDesign& d) const {
+void SdreController::check_sampled_loop(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                        const Eigen::MatrixXd& K) const {
   const double period = 1.0 / options_.rate_hz;
-  const Eigen::Index nz = d.A.rows(), nu = d.B.cols();
+  const Eigen::Index nz = A.rows(), nu = B.cols();
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(nz + nu, nz + nu);
-  augmented.topLeftCorner(nz, nz) = d.A * period;
-  augmented.topRightCorner(nz, nu) = d.B * period;
+  augmented.topLeftCorner(nz, nz) = A * period;
+  augmented.topRightCorner(nz, nu) = B * period;
   const Eigen::MatrixXd exponential = augmented.exp();
   const Eigen::MatrixXd transition =
-      exponential.topLeftCorner(nz, nz) - exponential.topRightCorner(nz, nu) * riccati_.K;
+      exponential.topLeftCorner(nz, nz) - exponential.topRightCorner(nz, nu) * K;
   const double radius = transition.eigenvalues().cwiseAbs().maxCoeff();
   if (radius >= 1.0) {
-    const double fastest = (d.A - d.B * riccati_.K).eigenvalues().cwiseAbs().maxCoeff();
+    const double fastest = (A - B * K).eigenvalues().cwiseAbs().maxCoeff();
     throw RunError(
         "control.rate_hz = " + number(options_.rate_hz) +
         ": the sampled closed loop is unstable at the design point (spectral radius " +
@@ -323,6 +389,7 @@ ControllerStatistics SdreController::statistics() const {
   const long warm_updates = newton_updates_ + chord_updates_ + extrapolated_ + reused_;
   s.mean_warm_seconds = warm_updates > 0 ? warm_seconds_ / static_cast<double>(warm_updates) : 0.0;
   s.max_abs_torque = max_abs_torque_;
+  s.max_abs_force = max_abs_force_;
   s.saturated_updates = saturated_updates_;
   return {.sdre = s};
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "rotorbeam/control/control_options.hpp"
 #include "rotorbeam/model/dynamics.hpp"
@@ -31,12 +32,39 @@ struct SdreStatistics {
   double mean_direct_seconds = 0.0;      ///< per cold solve, fallbacks excluded [s]
   double mean_warm_seconds = 0.0;        ///< per warm update [s]
   double max_abs_torque = 0.0;           ///< largest |T| commanded [N·m]
+  double max_abs_force = 0.0;            ///< largest |F| commanded [N]
   long saturated_updates = 0;            ///< updates whose torque hit control.torque_limit
+};
+
+/// What the gain-scheduled LQR counts (summary.json "controller"."schedule", D95–D96).
+struct ScheduleStatistics {
+  std::vector<double> speeds;   ///< the grid [rad/s]
+  double design_seconds = 0.0;  ///< wall time of the grid's CARE solves, at construction [s]
+  double gain_seconds = 0.0;    ///< wall time interpolating gains in the loop [s]
+  long updates = 0;             ///< control updates [-]
+  long clamped_updates = 0;     ///< updates whose measured θ̇ was outside the grid (clamped)
+  double lowest_speed = 0.0;    ///< lowest measured θ̇ seen [rad/s]
+  double highest_speed = 0.0;   ///< highest measured θ̇ seen [rad/s]
+};
+
+/// What the finite-horizon controller counts (summary.json "controller"."finite_horizon").
+struct FiniteHorizonStatistics {
+  bool receding = true;               ///< receding horizon, or fixed final time
+  double horizon = 0.0;               ///< control.horizon T [s] (receding)
+  double final_time = 0.0;            ///< control.final_time t_f [s] (fixed time)
+  double q_final_scale = 1.0;         ///< Q_f = q_final_scale · Q [-]
+  long rde_solves = 0;                ///< X(0) computed by the closed form about X∞ (D78)
+  long rde_fallbacks = 0;             ///< X(0) by the full solver (Hamiltonian steps) instead
+  long after_final_time = 0;          ///< updates at t ≥ t_f, with the infinite-horizon gain
+  double rde_seconds = 0.0;           ///< wall time of the X(0) computations [s]
+  double worst_error_estimate = 0.0;  ///< largest closed-form error estimate (D80) [-]
 };
 
 /// Figures of a controller for the run's summary; empty for a controller without any.
 struct ControllerStatistics {
   std::optional<SdreStatistics> sdre;
+  std::optional<ScheduleStatistics> schedule;
+  std::optional<FiniteHorizonStatistics> finite_horizon;
 };
 
 class Controller {

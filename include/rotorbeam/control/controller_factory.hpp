@@ -11,9 +11,9 @@
 
 namespace rotorbeam {
 
-/// Open loop, SDRE or PD (D75) for `plant`, a discretization of `parameters` by
-/// `plant_discretization`, starting from `initial`. `export_sink` receives exported Riccati
-/// problems (SDRE only).
+/// Open loop, SDRE, PD (D75), the gain-scheduled LQR (D95) or the finite-horizon controller (D97)
+/// for `plant`, a discretization of `parameters` by `plant_discretization`, starting from
+/// `initial`. `export_sink` receives exported Riccati problems (SDRE and finite horizon).
 std::unique_ptr<Controller> make_controller(const ControlOptions& control,
                                             const Parameters& parameters,
                                             const DiscretizationOptions& plant_discretization,

@@ -38,8 +38,10 @@ using RiccatiExportSink =
 
 /// One control update's design, exposed for tests and exports.
 struct SdreDesign {
-  double time = 0.0;       ///< [s]
-  double omega_ref = 0.0;  ///< ω_d(t) [rad/s]
+  double time = 0.0;            ///< [s]
+  double omega_ref = 0.0;       ///< ω_d(t) [rad/s]
+  double climb_rate_ref = 0.0;  ///< ḣ_d(t) [m/s], force+torque (D99)
+  double height_ref = 0.0;      ///< h_d(t) [m], force+torque
   TrimState trim;
   Eigen::VectorXd model_state;  ///< the plant state mapped onto the controller's model
   Eigen::VectorXd z;            ///< controller state
@@ -74,7 +76,24 @@ class SdreController final : public Controller {
                     DynamicsWorkspace& model_workspace) const;
   /// The same in a workspace made for the call (allocates; for tests and exports).
   SdreDesign design(double time, const Eigen::Ref<const Eigen::VectorXd>& plant_state) const;
-  /// φ(z) evaluated directly from the model at the state the design describes.
+  /// The design at the hover trim of spin rate `speed` [rad/s] (ḣ = 0, h = h(0), z = 0): A is
+  /// the Jacobian there, B the input matrix at the trim (control.mode = "lqr-scheduled", D95).
+  SdreDesign design_at_trim(double speed) const;
+  /// Steps 1–2 alone in the controller's workspace: z and u_ff for the controlled inputs.
+  void error_state(double time, const Eigen::Ref<const Eigen::VectorXd>& plant_state,
+                   Eigen::VectorXd& z, Eigen::VectorXd& feedforward);
+  /// Steps 1–4 in the controller's workspace: the design and P (warm from the previous
+  /// update), counted in statistics(); last_riccati() holds P and K. RunError without a
+  /// stabilizing solution.
+  const SdreDesign& solve(double time, const Eigen::Ref<const Eigen::VectorXd>& state);
+  /// Step 5 with the gain K (inputs × z): u = u_ff − K z, the torque saturated; counted.
+  void apply_feedback(const Eigen::VectorXd& feedforward, const Eigen::MatrixXd& K,
+                      const Eigen::VectorXd& z, Eigen::Ref<Eigen::VectorXd> input);
+  /// (D54): RunError when the loop sampled at control.rate_hz with gain K is unstable at (A, B).
+  void check_sampled_loop(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                          const Eigen::MatrixXd& K) const;
+  const CareOptions& care_options() const { return care_options_; }
+  const ControlOptions& options() const { return options_; }
   const CareResult& last_riccati() const { return riccati_; }
   const Dynamics& model() const { return *model_; }
   int num_controller_states() const { return static_cast<int>(z_indices_.size()); }
@@ -90,7 +109,13 @@ class SdreController final : public Controller {
  private:
   void map_to_model(const Eigen::Ref<const Eigen::VectorXd>& plant_state,
                     Eigen::Ref<Eigen::VectorXd> model_state) const;
-  void check_sampled_loop(const SdreDesign& design) const;
+  /// Steps 1–2 for d.model_state at the reference (d.omega_ref, θ_d = theta_ref): d.trim, d.z,
+  /// the trim state x* and the full feed-forward [F*, T*].
+  void trim_and_error(double theta_ref, SdreDesign& d, Eigen::VectorXd& trim_state,
+                      Eigen::VectorXd& feedforward_full, DynamicsWorkspace& model_workspace) const;
+  /// Step 3 and the weights: d.A, d.phi, d.B, d.Q, d.R, d.feedforward; `omega_rate` = ω̇_d.
+  void linearize(const Eigen::VectorXd& trim_state, const Eigen::VectorXd& feedforward_full,
+                 double omega_rate, SdreDesign& d, DynamicsWorkspace& model_workspace) const;
 
   ControlOptions options_;
   const Dynamics& plant_;
@@ -113,6 +138,7 @@ class SdreController final : public Controller {
   CareOptions care_options_;
   CareWorkspace workspace_;
   CareResult riccati_;
+  SdreDesign last_design_;
   bool have_solution_ = false;
 
   // Figures for the report.
@@ -120,7 +146,7 @@ class SdreController final : public Controller {
   long chord_updates_ = 0, extrapolated_ = 0, lyapunov_certificates_ = 0, lyapunov_solves_ = 0;
   long saturated_updates_ = 0;
   double worst_residual_ = 0.0, solver_seconds_ = 0.0, direct_seconds_ = 0.0, warm_seconds_ = 0.0;
-  double max_abs_torque_ = 0.0;
+  double max_abs_torque_ = 0.0, max_abs_force_ = 0.0;
   double first_update_time_ = -1.0;
 };
 

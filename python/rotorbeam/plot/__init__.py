@@ -409,8 +409,8 @@ def case_title(result: Any, width: int = 110) -> str:
     if alpha is not None:
         pieces.append(f"α = {alpha:g}°")
     control = params.get("control", {})
-    if control.get("mode") == "sdre":
-        text = f"SDRE ω_d = {control.get('omega_ref', 0):g} rad/s"
+    if control.get("mode") in MODEL_BASED_MODES:
+        text = f"{MODEL_BASED_MODES[control['mode']]} ω_d = {control.get('omega_ref', 0):g} rad/s"
         if control.get("ramp_time"):
             text += f" (ramp {control['ramp_time']:g} s)"
         if control.get("torque_limit"):
@@ -427,6 +427,10 @@ def case_title(result: Any, width: int = 110) -> str:
     if status != "ok" and message:
         title += "\n" + "\n".join(textwrap.wrap(message, width))
     return title
+
+
+#: The controllers that track ω_d(t) on the SDRE's machinery, with their names in titles.
+MODEL_BASED_MODES = {"sdre": "SDRE", "lqr-scheduled": "scheduled LQR", "finite-horizon": "finite-horizon"}
 
 
 def _reference_speed(t: np.ndarray, control: Mapping[str, Any], initial_speed: float) -> np.ndarray:
@@ -463,7 +467,7 @@ def overview(result: Any):
     line = {"color": colour, "linewidth": 1.4}
 
     thetadot = np.asarray(result.thetadot)
-    if control.get("mode") == "sdre":
+    if control.get("mode") in MODEL_BASED_MODES:
         reference = _reference_speed(t, control, float(thetadot[0]) if len(thetadot) else 0.0)
         band = SETTLING_BAND * float(control.get("omega_ref", 0.0))
         ax_speed.fill_between(t, reference - band, reference + band, color="0.85", linewidth=0,

@@ -6,6 +6,7 @@ only, not the compiled module):
     python3 -m rotorbeam.plot campbell DIR          DIR/campbell.{csv,json} -> DIR/campbell.png
     python3 -m rotorbeam.plot stability DIR         DIR/linearization.json -> DIR/stability.png
     python3 -m rotorbeam.plot hover DIR             DIR/hover.json -> DIR/hover.png
+    python3 -m rotorbeam.plot compare DIR           DIR/<mode>/ of compare-controllers -> DIR/comparison.png
 """
 import sys
 
@@ -21,6 +22,11 @@ def main(argv):
     if command == "run" and len(arguments) == 2:
         for path in save_run_figures(read_run(arguments[0]), arguments[1]):
             print(path)
+        return 0
+    if command == "compare" and len(arguments) == 1:
+        from .compare import compare
+
+        print(compare(arguments[0]))
         return 0
     if command in ("campbell", "stability", "hover") and len(arguments) == 1:
         getattr(analysis, command)(arguments[0])
