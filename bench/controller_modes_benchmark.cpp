@@ -2,20 +2,25 @@
 // examples/finite_difference.toml (FD N = 21, the paper's SDRE weights), after 0.25 s of
 // simulated time, each iteration one control update and one RK4 step.
 //
-//   update/<mode>/<case>       the control update alone (manual time; the RK4 step is not timed)
+//   update/<mode>/<case>       the control update alone (manual time: the update's CPU time; the
+//                              RK4 step is not timed)
 //   closed_loop/<mode>/<case>  the update and the RK4 step: `real_time_factor` is simulated
-//                              seconds per wall-clock second
+//                              seconds per CPU second (wall_real_time_factor: per wall-clock
+//                              second, which a loaded machine makes smaller); the restarts
+//                              (a new controller, its design, the spin-up) are not timed
 //
 // Modes: sdre (warm Newton–Kleinman every update), finite-horizon receding (T = 0.1 s, 0.5 s)
 // and fixed time (t_f = 2 s), lqr-scheduled (grid 0, 10, …, 90 rad/s). Cases: fd21 (the plant
 // and the controller FD N = 21), fd21_am2 (FD N = 21 plant, a two-mode controller model).
-// Counter ratio_to_sdre: the mean update over the SDRE's mean update on the same case,
-// measured in the same process (300 updates of the same loop, before the first benchmark).
+// Counter ratio_to_sdre: the mean update over the SDRE's mean update on the same case, both in
+// CPU time, measured in the same process (300 updates of the same loop, before the first
+// benchmark of the case).
 
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
 #include <chrono>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <string>
@@ -55,6 +60,14 @@ rotorbeam::RunConfig case_config(const std::string& mode, const std::string& nam
   return rotorbeam::load_run_config(kSourceDir + "/examples/finite_difference.toml", overrides);
 }
 
+/// [s] CPU time of this thread: on a machine shared with other builds the wall time of an update
+/// includes the time other processes held the core, its CPU time does not.
+double thread_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
 /// The closed loop, run past its start; restarted when it reaches kEnd.
 struct ClosedLoop {
   static constexpr double kStart = 0.25;  ///< [s] spin-up before timing
@@ -73,12 +86,12 @@ struct ClosedLoop {
     step = 0;
     while (step * h < kStart) advance();
   }
-  /// One update and one step; returns the update's wall time [s].
+  /// One update and one step; returns the update's CPU time [s].
   double advance() {
     if (step * h >= kEnd) restart();
-    const auto begin = Clock::now();
+    const double begin = thread_cpu_seconds();
     controller->update(step * h, x, u);
-    const double seconds = std::chrono::duration<double>(Clock::now() - begin).count();
+    const double seconds = thread_cpu_seconds() - begin;
     integrator->step(u, h, x);
     ++step;
     return seconds;
@@ -122,12 +135,23 @@ void update_benchmark(benchmark::State& state, const std::string& mode, const st
 void closed_loop_benchmark(benchmark::State& state, const std::string& mode,
                            const std::string& name) {
   ClosedLoop loop(mode, name);
-  for (auto _ : state) loop.advance();
+  double wall = 0;  // [s] of the timed steps
+  for (auto _ : state) {
+    if (loop.step * loop.h >= ClosedLoop::kEnd) {  // a new controller and spin-up: not timed
+      state.PauseTiming();
+      loop.restart();
+      state.ResumeTiming();
+    }
+    const auto begin = Clock::now();
+    loop.advance();
+    wall += std::chrono::duration<double>(Clock::now() - begin).count();
+  }
   if (!loop.x.allFinite()) state.SkipWithError("the closed loop diverged");
   state.counters["step_us"] = loop.h * 1e6;
-  // Simulated seconds per wall-clock second (> 1: faster than real time).
+  // Simulated seconds per CPU second (> 1: faster than real time).
   state.counters["real_time_factor"] =
       benchmark::Counter(loop.h, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["wall_real_time_factor"] = loop.h * static_cast<double>(state.iterations()) / wall;
 }
 
 void register_benchmarks() {

@@ -225,6 +225,34 @@ const std::map<std::string, Generator>& generators() {
     g["control.pd_kd"] = [](Random& r, const Values&, const Shape&) {
       return number_text(150.0 * r.log_uniform(0.1, 10.0));
     };
+    // The scheduled LQR's grid covers every reference the generators draw (θ̇(0), ω_d in
+    // [0, 100] rad/s); the finite-horizon controller gets one horizon or the other.
+    g["control.schedule_speeds"] = [](Random& r, const Values& v, const Shape&) {
+      if (!is(v, "control.mode", "lqr-scheduled")) return std::string("[]");
+      return std::string(r.chance(0.5) ? "[0.0, 50.0, 100.0]" : "[0.0, 25.0, 60.0, 80.0, 100.0]");
+    };
+    g["control.horizon"] = [](Random& r, const Values& v, const Shape&) {
+      const bool receding = is(v, "control.mode", "finite-horizon") && r.chance(0.5);
+      return number_text(receding ? r.log_uniform(0.005, 2.0) : 0.0);
+    };
+    g["control.final_time"] = [](Random& r, const Values& v, const Shape&) {
+      const bool fixed =
+          is(v, "control.mode", "finite-horizon") && as_number(v, "control.horizon") == 0.0;
+      return number_text(fixed ? r.uniform(0.005, 0.1) : 0.0);
+    };
+    g["control.q_final_scale"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(r.chance(0.3) ? 1.0 : r.log_uniform(0.01, 100.0));
+    };
+    // A climb reference needs the force (D99).
+    g["control.climb_rate_ref"] = [](Random& r, const Values& v, const Shape&) {
+      const bool force = is(v, "control.inputs", "force+torque");
+      return number_text(force && r.chance(0.4) ? r.uniform(-1.0, 1.0) : 0.0);
+    };
+    g["control.climb_start"] = uniform(0.0, 0.03);
+    g["control.climb_end"] = [](Random& r, const Values& v, const Shape&) {
+      if (r.chance(0.5)) return number_text(0.0);
+      return number_text(as_number(v, "control.climb_start") + r.uniform(0.001, 0.02));
+    };
     g["control.rate_hz"] = [](Random& r, const Values&, const Shape&) {
       return number_text(r.chance(0.5) ? 0.0 : r.uniform(100.0, 2000.0));
     };
@@ -306,7 +334,12 @@ Values draw(Random& r, Shape& shape) {
     const ConfigKey& key = *entry;
     std::string value;
     if (key.key == "control.mode") {
-      value = quoted(shape.sdre ? "sdre" : "open-loop");
+      // The model-based modes: the SDRE, and the scheduled LQR and finite horizon on its design.
+      const double pick = r.uniform(0.0, 1.0);
+      value = quoted(!shape.sdre  ? "open-loop"
+                     : pick < 0.6 ? "sdre"
+                     : pick < 0.8 ? "lqr-scheduled"
+                                  : "finite-horizon");
     } else if (const auto g = generators().find(key.key); g != generators().end()) {
       value = g->second(r, v, shape);
     } else if (!key.allowed.empty()) {

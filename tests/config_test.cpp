@@ -81,6 +81,13 @@ const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_value
       {"beam.length", {"0.9", 0.9}},
       {"beam.youngs_modulus", {"2e11", 2e11}},
       {"control.beam_weighting", {"integral", "integral"}},
+      {"control.climb_end", {"2.5", 2.5}},
+      {"control.climb_rate_ref", {"0.5", 0.5}},
+      {"control.climb_start", {"1", 1.0}},
+      {"control.final_time", {"1.5", 1.5}},
+      {"control.horizon", {"0.25", 0.25}},
+      {"control.q_final_scale", {"3", 3.0}},
+      {"control.schedule_speeds", {"[10, 40, 80]", nlohmann::json::array({10.0, 40.0, 80.0})}},
       {"control.export_riccati_at", {"[0, 0.5]", nlohmann::json::array({0.0, 0.5})}},
       {"control.force", {"1.5", 1.5}},
       {"control.inputs", {"force+torque", "force+torque"}},
@@ -205,12 +212,16 @@ TEST(Config, EveryChoiceTakesEachOfItsNamesAndNoOther) {
     SCOPED_TRACE(entry.key);
     ++choices;
     std::string list;
+    // The modes that need more: a speed grid (lqr-scheduled), a horizon (finite-horizon).
+    std::vector<std::string> settings = flat_plate_unless(entry.key);
+    if (entry.key == "control.mode")
+      settings.insert(settings.end(), {"control.schedule_speeds=[80]", "control.horizon=1"});
     for (const std::string& name : entry.allowed) {
-      EXPECT_EQ(at_key(parse_run_config("", "test.toml",
-                                        with(flat_plate_unless(entry.key), entry.key + "=" + name))
-                           .to_json(),
-                       entry.key),
-                name);
+      EXPECT_EQ(
+          at_key(
+              parse_run_config("", "test.toml", with(settings, entry.key + "=" + name)).to_json(),
+              entry.key),
+          name);
       list += (list.empty() ? "\"" : ", \"") + name + "\"";
     }
     EXPECT_EQ(input_error("", {entry.key + "=nothing-of-the-kind"}),
@@ -599,7 +610,8 @@ TEST(Config, LoadRunConfigNamesTheFile) {
 }
 
 TEST(Config, ExamplesParse) {
-  for (const char* name : {"finite_difference.toml", "assumed_modes.toml", "open_loop.toml"}) {
+  for (const char* name : {"finite_difference.toml", "assumed_modes.toml", "open_loop.toml",
+                           "compare_controllers.toml"}) {
     SCOPED_TRACE(name);
     const RunConfig config =
         load_run_config(std::filesystem::path(ROTORBEAM_SOURCE_DIR) / "examples" / name);

@@ -21,9 +21,13 @@ ScheduledLqrController::ScheduledLqrController(
     SdreDesign d = design_.design_at_trim(speed);
     const CareResult care = solve_care(d.A, d.B, d.R, d.Q, design_.care_options());
     if (!care.ok()) {
-      throw RunError("control.schedule_speeds: at " + format_number(speed) +
-                     " rad/s the trim's Riccati equation has no stabilizing solution (" +
-                     to_string(care.status) + ": " + care.message + "); leave that speed out");
+      // Reported by the first update, as the SDRE reports its own: the run then fails with
+      // its files and summary (e.g. at 0 rad/s, where no air damps the beam).
+      design_failure_ = "control.schedule_speeds: at " + format_number(speed) +
+                        " rad/s the trim's Riccati equation has no stabilizing solution (" +
+                        to_string(care.status) + ": " + care.message +
+                        "); leave that speed out, or start the reference above it";
+      return;
     }
     gains_.push_back(care.K);
     designs_.push_back(std::move(d));
@@ -37,6 +41,7 @@ ScheduledLqrController::ScheduledLqrController(
 }
 
 Eigen::MatrixXd ScheduledLqrController::gain_at(double speed) const {
+  if (!design_failure_.empty()) throw RunError(design_failure_);
   // (D96): linear in Ω between the grid speeds around it, the nearest end outside the grid.
   if (speed <= speeds_.front()) return gains_.front();
   if (speed >= speeds_.back()) return gains_.back();
@@ -48,6 +53,7 @@ Eigen::MatrixXd ScheduledLqrController::gain_at(double speed) const {
 
 void ScheduledLqrController::update(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
                                     Eigen::Ref<Eigen::VectorXd> input) {
+  if (!design_failure_.empty()) throw RunError(design_failure_);
   design_.error_state(time, state, z_, feedforward_);
   const double speed = state[state_index::kAngularVelocity];
   const auto start = std::chrono::steady_clock::now();

@@ -27,8 +27,9 @@ namespace rotorbeam {
 
 class ScheduledLqrController final : public Controller {
  public:
-  /// As SdreController's constructor; options.schedule_speeds is the grid [rad/s]. RunError when
-  /// a grid speed has no stabilizing CARE solution (naming the speed).
+  /// As SdreController's constructor; options.schedule_speeds is the grid [rad/s]. When a grid
+  /// speed has no stabilizing CARE solution, the first update (and gain_at) throws RunError
+  /// naming the speed: the run fails as an SDRE run without a solution does.
   ScheduledLqrController(const ControlOptions& options, const Dynamics& plant,
                          std::unique_ptr<Dynamics> model,
                          const Eigen::Ref<const Eigen::VectorXd>& initial_state);
@@ -56,6 +57,7 @@ class ScheduledLqrController final : public Controller {
   Eigen::MatrixXd gain_;
   ScheduleStatistics statistics_;
   bool checked_ = false;
+  std::string design_failure_;  ///< why the design failed; empty when it did not
 };
 
 }  // namespace rotorbeam
