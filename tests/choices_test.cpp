@@ -33,7 +33,8 @@ TEST(Choices, NamesAreTheStringsOfFilesAndMessages) {
   EXPECT_EQ(names(kDiscretizationMethods), (Names{"finite-difference", "assumed-modes"}));
   EXPECT_EQ(names(kAerodynamicsKinds), (Names{"flat-plate", "blade-element"}));
   EXPECT_EQ(names(kIntegratorKinds), (Names{"rk4", "adaptive", "implicit"}));
-  EXPECT_EQ(names(kControlModes), (Names{"open-loop", "sdre", "pd"}));
+  EXPECT_EQ(names(kControlModes),
+            (Names{"open-loop", "sdre", "pd", "lqr-scheduled", "finite-horizon"}));
   EXPECT_EQ(names(kControlInputs), (Names{"torque", "force+torque"}));
   EXPECT_EQ(names(kBeamWeightings), (Names{"per-coordinate", "integral"}));
   EXPECT_EQ(names(kSdcMethods), (Names{"secant", "jacobian"}));

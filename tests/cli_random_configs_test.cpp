@@ -225,11 +225,17 @@ const std::map<std::string, Generator>& generators() {
     g["control.pd_kd"] = [](Random& r, const Values&, const Shape&) {
       return number_text(150.0 * r.log_uniform(0.1, 10.0));
     };
-    // The scheduled LQR's grid covers every reference the generators draw (θ̇(0), ω_d in
-    // [0, 100] rad/s); the finite-horizon controller gets one horizon or the other.
+    // The scheduled LQR's grid covers the reference; the finite-horizon controller gets one
+    // horizon or the other.
     g["control.schedule_speeds"] = [](Random& r, const Values& v, const Shape&) {
       if (!is(v, "control.mode", "lqr-scheduled")) return std::string("[]");
-      return std::string(r.chance(0.5) ? "[0.0, 50.0, 100.0]" : "[0.0, 25.0, 60.0, 80.0, 100.0]");
+      // Three speeds over the reference: θ̇(0) to ω_d along a ramp, ω_d alone for a step.
+      const double omega = as_number(v, "control.omega_ref");
+      const bool ramp = as_number(v, "control.ramp_time") > 0.0;
+      const double start = ramp ? as_number(v, "initial.angular_velocity") : omega;
+      const double low = std::min(start, omega), high = std::max(start, omega) + r.uniform(1, 10);
+      return "[" + number_text(low) + ", " + number_text(0.5 * (low + high)) + ", " +
+             number_text(high) + "]";
     };
     g["control.horizon"] = [](Random& r, const Values& v, const Shape&) {
       const bool receding = is(v, "control.mode", "finite-horizon") && r.chance(0.5);

@@ -18,7 +18,14 @@ ScheduledLqrController::ScheduledLqrController(
   const auto start = std::chrono::steady_clock::now();
   // (D95): one CARE per grid speed, at its hover trim, with the SDRE's direct solver.
   for (const double speed : speeds_) {
-    SdreDesign d = design_.design_at_trim(speed);
+    SdreDesign d;
+    try {
+      d = design_.design_at_trim(speed);
+    } catch (const RunError& error) {  // no trim there (e.g. past the static stability limit)
+      design_failure_ = "control.schedule_speeds: at " + format_number(speed) +
+                        " rad/s: " + error.what() + "; leave that speed out";
+      return;
+    }
     const CareResult care = solve_care(d.A, d.B, d.R, d.Q, design_.care_options());
     if (!care.ok()) {
       // Reported by the first update, as the SDRE reports its own: the run then fails with
