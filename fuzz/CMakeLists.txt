@@ -21,6 +21,8 @@ foreach(module rotorbeam_aero rotorbeam_model rotorbeam_control rotorbeam_simula
 endforeach()
 # The configuration reads a table polar's file (aerodynamics.polar_file) through io/.
 list(APPEND rotorbeam_model_sources ${PROJECT_SOURCE_DIR}/src/io/polar_csv.cpp)
+# And a prescribed hub's speed table (hub.speed_file).
+list(APPEND rotorbeam_model_sources ${PROJECT_SOURCE_DIR}/src/io/speed_table_csv.cpp)
 add_library(rotorbeam_fuzz_model STATIC ${rotorbeam_model_sources})
 target_include_directories(rotorbeam_fuzz_model PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -57,3 +59,12 @@ target_compile_definitions(sweep_spec_fuzzer PRIVATE
   ROTORBEAM_SWEEP_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus_sweep")
 target_link_options(sweep_spec_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(sweep_spec_fuzzer PRIVATE rotorbeam_fuzz_model)
+
+# The prescribed hub's speed table (speed_table_fuzzer.cpp): its reader and the profile.
+add_executable(speed_table_fuzzer speed_table_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/speed_table_csv.cpp ${PROJECT_SOURCE_DIR}/src/model/spin_profile.cpp)
+target_include_directories(speed_table_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(speed_table_fuzzer PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
+target_link_options(speed_table_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(speed_table_fuzzer PRIVATE fmt::fmt)

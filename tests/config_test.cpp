@@ -113,7 +113,11 @@ const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_value
       {"environment.gravity", {"9.8", 9.8}},
       {"hub.inertia", {"0.01", 0.01}},
       {"hub.mass", {"2", 2.0}},
+      {"hub.motion", {"prescribed", "prescribed"}},
       {"hub.radius", {"0.05", 0.05}},
+      {"hub.speed_file", {"spin.csv", "spin.csv"}},
+      {"hub.spin_up_speed", {"50", 50.0}},
+      {"hub.spin_up_time", {"2", 2.0}},
       {"initial.angle_deg", {"90", 90.0}},
       {"initial.angular_velocity", {"10", 10.0}},
       {"initial.climb_rate", {"0.5", 0.5}},
@@ -222,7 +226,7 @@ TEST(Config, EveryChoiceTakesEachOfItsNamesAndNoOther) {
           << entry.default_toml;
     }
   }
-  EXPECT_EQ(choices, 11);  // aerodynamics.inflow and aerodynamics.polar among them
+  EXPECT_EQ(choices, 12);  // aerodynamics.inflow, aerodynamics.polar and hub.motion among them
 }
 
 // The "Sections" table of docs/configuration.md: one row per section, "| `[section]` | ... |",
@@ -599,7 +603,8 @@ TEST(Config, LoadRunConfigNamesTheFile) {
 }
 
 TEST(Config, ExamplesParse) {
-  for (const char* name : {"finite_difference.toml", "assumed_modes.toml", "open_loop.toml"}) {
+  for (const char* name : {"finite_difference.toml", "assumed_modes.toml", "open_loop.toml",
+                           "prescribed_spin_up.toml"}) {
     SCOPED_TRACE(name);
     const RunConfig config =
         load_run_config(std::filesystem::path(ROTORBEAM_SOURCE_DIR) / "examples" / name);

@@ -55,6 +55,7 @@
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/dynamics.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
+#include "rotorbeam/model/prescribed_hub.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 #include "test_support.hpp"
@@ -398,6 +399,39 @@ TEST_P(NoAllocationTest, RungeKutta4StepDoesNotAllocate) {
 // The whole time loop: simulate() allocates its integrator (with the workspace), state vectors
 // and summary up front, and nothing per step: 10 and 1000 steps of an open-loop run (a
 // controller that does not allocate, a recorder that keeps nothing) allocate alike.
+// A driven hub (docs/model.md (D91)–(D93)): its RK4 step, the driven Jacobian and the drive
+// torque allocate nothing either.
+TEST_P(NoAllocationTest, DrivenHubDoesNotAllocate) {
+  const std::unique_ptr<HubBeamSystem> system = make_system(GetParam());
+  const PrescribedHub driven(*system, SpinProfile::spin_up(80.0, 1.0));
+  Eigen::VectorXd state = realistic_state(driven);
+  const Eigen::VectorXd input = Eigen::VectorXd::Zero(input_index::kCount);
+  RungeKutta4 integrator(driven);
+  const auto workspace = driven.make_workspace();
+  Eigen::VectorXd derivative(driven.num_states());
+  Eigen::MatrixXd jacobian(driven.num_states(), driven.num_states());
+  const double step = resolve_timing(driven, integrator, TimeOptions{}).step;
+  integrator.step(0.0, input, step, state);  // warm-up, outside the count
+  driven.state_jacobian_at(0.0, state, input, jacobian, *workspace);
+
+  double torque = 0.0;
+  const AllocationCount before = AllocationCount::now();
+  {
+    NoEigenMalloc guard;
+    for (int call = 0; call < kCalls; ++call) {
+      integrator.step(call * step, input, step, state);
+      torque += driven.drive_torque(call * step, state, input, derivative, *workspace);
+    }
+    driven.state_jacobian_at(0.5, state, input, jacobian, *workspace);
+  }
+  const AllocationCount allocated = AllocationCount::now().since(before);
+
+  ASSERT_TRUE(state.allFinite() && std::isfinite(torque));
+  if (!ROTORBEAM_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under ASan";
+  EXPECT_EQ(allocated.operator_new, 0) << "operator new calls in the driven hub's evaluations";
+  EXPECT_EQ(allocated.c_allocator, 0) << "malloc-family calls in the driven hub's evaluations";
+}
+
 TEST_P(NoAllocationTest, SimulateAllocatesNothingPerStep) {
   const std::unique_ptr<HubBeamSystem> system = make_system(GetParam());
   const Dynamics& dynamics = *system;

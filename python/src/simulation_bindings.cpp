@@ -39,7 +39,13 @@ class Simulation {
         input_(Eigen::VectorXd::Zero(input_index::kCount)),
         deflection_limit_(config.deflection_limit > 0.0 ? config.deflection_limit
                                                         : config.parameters.length),
-        recorder_(*plant_) {}
+        recorder_(*plant_) {
+    if (config.hub.motion == HubMotion::prescribed) {
+      throw InputError(
+          "hub.motion = \"prescribed\": the step-by-step Simulation turns a free hub; run a "
+          "driven hub with rotorbeam.run");
+    }
+  }
 
   double time() const { return static_cast<double>(step_index_) * timing_.step; }
   double step_size() const { return timing_.step; }
@@ -155,7 +161,7 @@ class Simulation {
   bool advance(SimulationStatus& status, std::string& message) {
     const double t = time();
     last_finite_ = state_;
-    integrator_->step(input_, timing_.step, state_);
+    integrator_->step(time(), input_, timing_.step, state_);
     ++step_index_;
     if (!state_.allFinite()) {
       state_ = last_finite_;

@@ -21,6 +21,7 @@
 #include "config/spec_toml.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/polar_csv.hpp"
+#include "rotorbeam/io/speed_table_csv.hpp"
 #include "rotorbeam/model/assumed_modes_beam.hpp"
 #include "rotorbeam/model/finite_difference_beam.hpp"
 
@@ -336,6 +337,53 @@ std::shared_ptr<const Polar> make_configured_polar(const PolarOptions& options) 
   throw std::logic_error("make_configured_polar: not a PolarKind");
 }
 
+// [hub] motion = "prescribed" (docs/model.md (D90)): the profile, read now so that a bad table
+// stops before the run; the torque is then the drive's, not an input.
+void validate_hub_motion(RunConfig& config) {
+  HubMotionOptions& hub = config.hub;
+  if (hub.motion == HubMotion::free) {
+    if (!hub.speed_file.empty()) {
+      config.warnings.push_back("hub.speed_file is ignored: hub.motion = \"free\"");
+    }
+    return;
+  }
+  if (hub.speed_file.empty()) {
+    hub.profile =
+        std::make_shared<SpinProfile>(SpinProfile::spin_up(hub.spin_up_speed, hub.spin_up_time));
+  } else {
+    std::filesystem::path path(hub.speed_file);
+    if (path.is_relative() && !hub.base.empty()) path = hub.base / path;
+    SpeedTable table = read_speed_table_csv(path);
+    hub.profile = std::make_shared<SpinProfile>(
+        SpinProfile::table(std::move(table.times), std::move(table.speeds), path.string()));
+  }
+  const ControlOptions& control = config.control;
+  if (control.mode == ControlMode::sdre) {
+    throw InputError(std::string("control.mode = \"sdre\" with control.inputs = \"") +
+                     to_string(control.inputs) +
+                     "\": with hub.motion = \"prescribed\" the hub torque is the drive's, not an "
+                     "input; use control.mode = \"open-loop\" (control.force acts on the hub)");
+  }
+  if (control.mode != ControlMode::open_loop) {
+    throw InputError(std::string("control.mode = \"") + to_string(control.mode) +
+                     "\": with hub.motion = \"prescribed\" the hub torque is the drive's, not an "
+                     "input; use control.mode = \"open-loop\" (control.force acts on the hub)");
+  }
+  if (control.torque != 0.0) {
+    throw InputError("control.torque = " + format_number(control.torque) +
+                     " N·m: with hub.motion = \"prescribed\" the drive supplies the torque "
+                     "(timeseries.csv drive_torque); remove control.torque");
+  }
+  const double start_speed = hub.profile->at(0.0).angular_velocity;
+  const double given = config.initial.angular_velocity;
+  if (given != 0.0 && given != start_speed) {
+    throw InputError("initial.angular_velocity = " + format_number(given) +
+                     " rad/s: with hub.motion = \"prescribed\" θ̇(0) is the profile's, " +
+                     format_number(start_speed) + " rad/s; remove initial.angular_velocity");
+  }
+  config.initial.angular_velocity = start_speed;
+}
+
 void validate(Draft& draft) {
   RunConfig& config = draft.config;
   config.parameters.validate();
@@ -354,7 +402,7 @@ void validate(Draft& draft) {
     throw InputError("discretization.nodes = " + std::to_string(config.discretization.nodes) +
                      ": must be at most " + std::to_string(FiniteDifferenceBeam::kMaxNodes));
   }
-  parse_choices(draft, {"time.integrator"});
+  parse_choices(draft, {"time.integrator", "hub.motion"});
   config.time.validate();  // also end / step ≤ TimeOptions::kMaxSteps and output_interval ≤ end
   const TimeOptions& time = config.time;
   parse_choices(draft, {"control.mode", "control.inputs", "control.beam_weighting", "control.sdc",
@@ -372,6 +420,7 @@ void validate(Draft& draft) {
                      "control.rate_hz > 0 [Hz] (or use time.integrator = \"rk4\")");
   }
   const InitialConditions& initial = config.initial;
+  validate_hub_motion(config);
   require_finite("initial.height", initial.height, "m");
   require_finite("initial.climb_rate", initial.climb_rate, "m/s");
   require_finite("initial.angle_deg", initial.angle / kDegree, "deg");
@@ -440,6 +489,7 @@ RunConfig parse_run_config(std::string_view toml_text, const std::string& source
   for (const std::string& assignment : overrides) apply_override(assignment, root);
   Draft draft;
   draft.config.polar.base = std::filesystem::path(source_name).parent_path();
+  draft.config.hub.base = draft.config.polar.base;
   apply_table(root, "", draft);
   validate(draft);
   return std::move(draft.config);

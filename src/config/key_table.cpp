@@ -198,6 +198,25 @@ const std::vector<KeyEntry>& key_table() {
     t.push_back(
         number({"hub.inertia", "kg·m^2", "0.005", "hub inertia I_H about the vertical axis"},
                ROTORBEAM_OPTION(parameters.hub_inertia)));
+    t.push_back(choice({"hub.motion", "", "\"free\"",
+                        "free: torque and controller turn the hub; prescribed: driven at the "
+                        "speed below, the drive torque an output (control.mode = \"open-loop\")"},
+                       ROTORBEAM_OPTION(hub.motion), kHubMotions));
+    t.push_back(number(
+        {"hub.spin_up_speed", "rad/s", "80.0", "prescribed: final speed ω_s of the smooth spin-up"},
+        ROTORBEAM_OPTION(hub.spin_up_speed)));
+    t.push_back(number({"hub.spin_up_time", "s", "1.0",
+                        "prescribed: duration T_s of the spin-up, θ̇ = (ω_s/T_s)(t − (T_s/2π) "
+                        "sin(2πt/T_s))"},
+                       ROTORBEAM_OPTION(hub.spin_up_time)));
+    t.push_back({{"hub.speed_file", "", "\"\"",
+                  "prescribed: CSV of time,angular_velocity (s, rad/s) instead of the spin-up, "
+                  "relative to the configuration file; monotone cubic between rows"},
+                 [](const toml::node& node, const std::string& key, Draft& draft) {
+                   draft.config.hub.speed_file = read_string(node, key);
+                 },
+                 [](const RunConfig& c) { return nlohmann::json(c.hub.speed_file); },
+                 {}});
     // [environment]
     t.push_back(number({"environment.gravity", "m/s^2", "9.81", "gravity g"},
                        ROTORBEAM_OPTION(parameters.gravity)));

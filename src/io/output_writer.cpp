@@ -142,14 +142,22 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
 }
 
 CsvRecorder::CsvRecorder(const std::filesystem::path& directory, const Dynamics& dynamics)
-    : dynamics_(dynamics), stations_(dynamics.output_stations()) {
+    : dynamics_(dynamics),
+      drive_(dynamic_cast<const PrescribedHub*>(&dynamics)),
+      stations_(dynamics.output_stations()) {
+  if (drive_ != nullptr) {
+    drive_workspace_ = drive_->make_workspace();
+    drive_derivative_.resize(drive_->num_states());
+  }
   timeseries_.reset(std::fopen((directory / "timeseries.csv").c_str(), "w"));
   beam_.reset(std::fopen((directory / "beam.csv").c_str(), "w"));
   if (!timeseries_ || !beam_) {
     throw InputError("cannot create the result files in \"" + directory.string() + "\" (" +
                      system_error_text(errno) + "); choose another directory with --out");
   }
-  std::fputs("t,h,hdot,theta,thetadot,force,torque,tip_deflection,tip_velocity\n",
+  std::fputs(drive_ != nullptr
+                 ? "t,h,hdot,theta,thetadot,force,torque,tip_deflection,tip_velocity,drive_torque\n"
+                 : "t,h,hdot,theta,thetadot,force,torque,tip_deflection,tip_velocity\n",
              timeseries_.get());
   std::fputs("t", beam_.get());
   for (Eigen::Index i = 0; i < stations_.size(); ++i)
@@ -162,12 +170,16 @@ CsvRecorder::CsvRecorder(const std::filesystem::path& directory, const Dynamics&
 void CsvRecorder::record(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
                          const Eigen::Ref<const Eigen::VectorXd>& input) {
   const double length = dynamics_.parameters().length;
-  write_to(timeseries_.get(),
-           "{:.10g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", time,
-           state[state_index::kHeight], state[state_index::kClimbRate], state[state_index::kAngle],
-           state[state_index::kAngularVelocity], input[input_index::kForce],
-           input[input_index::kTorque], dynamics_.deflection(state, length),
-           dynamics_.deflection_rate(state, length));
+  write_to(
+      timeseries_.get(), "{:.10g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
+      time, state[state_index::kHeight], state[state_index::kClimbRate], state[state_index::kAngle],
+      state[state_index::kAngularVelocity], input[input_index::kForce], input[input_index::kTorque],
+      dynamics_.deflection(state, length), dynamics_.deflection_rate(state, length));
+  if (drive_ != nullptr) {
+    write_to(timeseries_.get(), ",{:.17g}",
+             drive_->drive_torque(time, state, input, drive_derivative_, *drive_workspace_));
+  }
+  std::fputc('\n', timeseries_.get());
   write_to(beam_.get(), "{:.10g}", time);
   for (Eigen::Index i = 0; i < stations_.size(); ++i) {
     write_to(beam_.get(), ",{:.12g}", dynamics_.deflection(state, stations_[i]));

@@ -292,32 +292,25 @@ void HubBeamSystem::derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
   }
 }
 
-void HubBeamSystem::solve_mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
-                                      const Eigen::Ref<const Eigen::VectorXd>& rhs,
-                                      Eigen::Ref<Eigen::VectorXd> solution) const {
-  // M's beam rows are N_b blades' (D74), accelerations() takes one blade's: a copy (diagnostic).
-  Eigen::VectorXd per_blade = rhs;
-  per_blade.tail(num_coordinates_) /= blades_;
-  accelerations(beam_coordinates, per_blade, solution);
-}
-
-Eigen::MatrixXd HubBeamSystem::mass_matrix(
-    const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates) const {
+double HubBeamSystem::driven_derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                        const Eigen::Ref<const Eigen::VectorXd>& input,
+                                        double angular_acceleration,
+                                        Eigen::Ref<Eigen::VectorXd> state_derivative,
+                                        DynamicsWorkspace& workspace) const {
   const int n = num_coordinates_;
-  Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n + 2, n + 2);
-  // N_b blades deflecting alike (D74): every blade entry N_b times.
-  mass(0, 0) = total_mass_;
-  mass(1, 1) = parameters_.hub_inertia + blades_ * beam_rotary_inertia_ +
-               blades_ * sin_alpha_ * sin_alpha_ *
-                   (beam_mass_.array() * beam_coordinates.array().square()).sum();
-  if (stiffened_)
-    mass(1, 1) -= blades_ * spin_tension_form(beam_coordinates, beam_coordinates);  // (D57)
-  mass.block(0, 2, 1, n) = hub_height_border_.transpose();
-  mass.block(2, 0, n, 1) = hub_height_border_;
-  mass.block(1, 2, 1, n) = hub_angle_border_.transpose();
-  mass.block(2, 1, n, 1) = hub_angle_border_;
-  mass.block(2, 2, n, n) = (blades_ * beam_mass_).asDiagonal();
-  return mass;
+  Workspace& ws = own(workspace);
+  generalized_forces(state, input, ws.forces, ws);
+  const double torque = driven_accelerations(ws.coordinates, ws.tension_inertia, ws.forces,
+                                             angular_acceleration, ws.accelerations);
+  state_derivative[state_index::kHeight] = state[state_index::kClimbRate];
+  state_derivative[state_index::kClimbRate] = ws.accelerations[0];
+  state_derivative[state_index::kAngle] = state[state_index::kAngularVelocity];
+  state_derivative[state_index::kAngularVelocity] = angular_acceleration;
+  for (int k = 0; k < n; ++k) {
+    state_derivative[state_index::beam_coordinate(k)] = state[state_index::beam_velocity(k)];
+    state_derivative[state_index::beam_velocity(k)] = ws.accelerations[2 + k];
+  }
+  return torque;
 }
 
 void HubBeamSystem::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& state,
@@ -343,12 +336,27 @@ void HubBeamSystem::input_matrix(const Eigen::Ref<const Eigen::VectorXd>& state,
 // ∂f/∂x. The acceleration rows follow from M q̈ = b: ∂q̈/∂x = M⁻¹ (∂b/∂x − (∂M/∂x) q̈),
 // where only M_θθ depends on the state (∂M_θθ/∂c_k = N_b (2 sin²α (M_cc c)_k − 2 (K_J c)_k)); the
 // θ row's blade terms carry N_b (D74), the beam rows are one blade's.
+// Driven (D93): M_hh, M_hc, M_cc and M_cθ are constant, so ∂(ḧ, c̈)/∂x solves those rows with
+// ∂b/∂x alone (θ̈ fixed), and the θ̇ row is zero.
 void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
                                    const Eigen::Ref<const Eigen::VectorXd>& input,
-                                   Eigen::Ref<Eigen::MatrixXd> jacobian,
+                                   Eigen::Ref<Eigen::MatrixXd> result,
                                    DynamicsWorkspace& workspace) const {
+  fill_state_jacobian(state, input, result, own(workspace), false);
+}
+
+void HubBeamSystem::driven_state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                          const Eigen::Ref<const Eigen::VectorXd>& input,
+                                          Eigen::Ref<Eigen::MatrixXd> result,
+                                          DynamicsWorkspace& workspace) const {
+  fill_state_jacobian(state, input, result, own(workspace), true);
+}
+
+void HubBeamSystem::fill_state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                        const Eigen::Ref<const Eigen::VectorXd>& input,
+                                        Eigen::Ref<Eigen::MatrixXd> jacobian, Workspace& ws,
+                                        bool driven) const {
   const int n = num_coordinates_;
-  Workspace& ws = own(workspace);
   const Eigen::Index grid_size = grid_points_.size();
   const double climb_rate = state[state_index::kClimbRate];
   const double angular_velocity = state[state_index::kAngularVelocity];
@@ -429,7 +437,11 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
       }
       db += rate * inflow_forces;
     }
-    accelerations(coordinates, db, column);
+    if (driven) {
+      driven_accelerations(coordinates, 0.0, db, 0.0, column);
+    } else {
+      accelerations(coordinates, db, column);
+    }
     jacobian(state_index::kClimbRate, state_column) = column[0];
     jacobian(state_index::kAngularVelocity, state_column) = column[1];
     for (int k = 0; k < n; ++k)
@@ -571,31 +583,6 @@ void HubBeamSystem::trim(double angular_velocity, double climb_rate, bool hold_h
     ws.trim_solver_shift = key;
   }
   trim_state.beam_coordinates = ws.trim_solver.solve(rhs);
-}
-
-Eigen::VectorXd HubBeamSystem::generalized_momentum(
-    const Eigen::Ref<const Eigen::VectorXd>& state) const {
-  const int n = num_coordinates_;
-  const Eigen::VectorXd coordinates = beam_coordinates_of(state, n);
-  const Eigen::VectorXd velocities = beam_velocities_of(state, n);
-  Eigen::VectorXd rates(n + 2);
-  rates << state[state_index::kClimbRate], state[state_index::kAngularVelocity], velocities;
-  return mass_matrix(coordinates) * rates;
-}
-
-double HubBeamSystem::energy(const Eigen::Ref<const Eigen::VectorXd>& state) const {
-  const int n = num_coordinates_;
-  const Eigen::VectorXd coordinates = beam_coordinates_of(state, n);
-  const Eigen::VectorXd velocities = beam_velocities_of(state, n);
-  Eigen::VectorXd rates(n + 2);
-  rates << state[state_index::kClimbRate], state[state_index::kAngularVelocity], velocities;
-  const double kinetic = 0.5 * rates.dot(mass_matrix(coordinates) * rates);
-  // N_b blades (D74): kinetic from the N_b-blade M, N_b blades' bending and gravity.
-  const double bending = blades_ * 0.5 * coordinates.dot(stiffness_dense_ * coordinates);
-  const double gravity =
-      parameters_.gravity * (total_mass_ * state[state_index::kHeight] +
-                             blades_ * cos_alpha_ * mass_coupling_.dot(coordinates));
-  return kinetic + bending + gravity;
 }
 
 Eigen::VectorXd HubBeamSystem::natural_frequencies() const {

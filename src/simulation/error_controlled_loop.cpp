@@ -26,13 +26,13 @@ class HeldInputSystem final : public OdeSystem {
         length_(dynamics.parameters().length),
         limit_(deflection_limit) {}
   int size() const override { return dynamics_.num_states(); }
-  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& state,
+  void rhs(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
            Eigen::Ref<Eigen::VectorXd> state_derivative) override {
-    dynamics_.derivative(state, input_, state_derivative, *workspace_);
+    dynamics_.derivative_at(time, state, input_, state_derivative, *workspace_);
   }
-  void jacobian(double, const Eigen::Ref<const Eigen::VectorXd>& state,
+  void jacobian(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
                 Eigen::Ref<Eigen::MatrixXd> jacobian) override {
-    dynamics_.state_jacobian(state, input_, jacobian, *workspace_);
+    dynamics_.state_jacobian_at(time, state, input_, jacobian, *workspace_);
   }
   int num_roots() const override { return 2; }
   void roots(double, const Eigen::Ref<const Eigen::VectorXd>& state,

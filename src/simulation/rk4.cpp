@@ -20,17 +20,26 @@ RungeKutta4::RungeKutta4(const Dynamics& dynamics)
       stage_(dynamics.num_states()),
       workspace_(dynamics.make_workspace()) {}
 
-void RungeKutta4::step(const Eigen::Ref<const Eigen::VectorXd>& input, double step,
+void Integrator::step(const Eigen::Ref<const Eigen::VectorXd>& input, double step,
+                      Eigen::Ref<Eigen::VectorXd> state) {
+  if (dynamics_.time_dependent()) {
+    throw std::logic_error(name() + " step: this model depends on time; pass the step's time");
+  }
+  this->step(0.0, input, step, state);
+}
+
+void RungeKutta4::step(double time, const Eigen::Ref<const Eigen::VectorXd>& input, double step,
                        Eigen::Ref<Eigen::VectorXd> state) {
   const Dynamics& f = dynamics();
   DynamicsWorkspace& workspace = *workspace_;
-  f.derivative(state, input, k1_, workspace);
+  const double middle = time + 0.5 * step;
+  f.derivative_at(time, state, input, k1_, workspace);
   stage_ = state + (0.5 * step) * k1_;
-  f.derivative(stage_, input, k2_, workspace);
+  f.derivative_at(middle, stage_, input, k2_, workspace);
   stage_ = state + (0.5 * step) * k2_;
-  f.derivative(stage_, input, k3_, workspace);
+  f.derivative_at(middle, stage_, input, k3_, workspace);
   stage_ = state + step * k3_;
-  f.derivative(stage_, input, k4_, workspace);
+  f.derivative_at(time + step, stage_, input, k4_, workspace);
   state += (step / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
 }
 

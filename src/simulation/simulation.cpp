@@ -216,7 +216,7 @@ SimulationSummary simulate(const Dynamics& dynamics, Controller& controller,
 
     last_finite_state = state;
     try {
-      integrator->step(input, step, state);
+      integrator->step(time, input, step, state);
     } catch (const RunError& error) {
       // E.g. an effective angle of attack outside a table polar: say when, the model says where.
       throw RunError("at t = " + format_seconds(time) + " (in the step to " +

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "rotorbeam/control/controller_factory.hpp"
 #include "rotorbeam/errors.hpp"
@@ -9,6 +10,7 @@
 #include "rotorbeam/io/output_writer.hpp"
 #include "rotorbeam/io/riccati_export.hpp"
 #include "rotorbeam/model/discretization.hpp"
+#include "rotorbeam/model/prescribed_hub.hpp"
 #include "rotorbeam/study/build_info.hpp"
 
 namespace rotorbeam {
@@ -51,8 +53,12 @@ std::vector<std::string> run_output_names(const std::string& prefix) {
 
 RunOutcome run_case(const RunConfig& config, const std::filesystem::path& directory,
                     const RunHooks& hooks) {
-  const std::unique_ptr<HubBeamSystem> plant =
+  const std::unique_ptr<HubBeamSystem> system =
       make_discretization(config.parameters, config.discretization);
+  // A prescribed hub (docs/model.md (D90)) is the same system driven at the profile's speed.
+  std::optional<PrescribedHub> driven;
+  if (config.hub.profile) driven.emplace(*system, *config.hub.profile);
+  const Dynamics* plant = driven ? static_cast<const Dynamics*>(&*driven) : system.get();
   try {
     const std::unique_ptr<Controller> controller = make_controller(config, *plant, directory);
     {
@@ -87,9 +93,48 @@ RunOutcome run_case(const RunConfig& config, const std::filesystem::path& direct
   }
 }
 
+namespace {
+
+// summary.json's "hub": the motion, and for a prescribed hub its profile and the final drive
+// torque [N·m] (D92).
+nlohmann::json hub_motion_json(const RunConfig& config, const Dynamics& plant,
+                               const SimulationSummary& sim) {
+  nlohmann::json hub = {{"motion", to_string(config.hub.motion)}};
+  const auto* driven = dynamic_cast<const PrescribedHub*>(&plant);
+  if (driven == nullptr) return hub;
+  const SpinProfile& profile = driven->profile();
+  if (profile.kind() == SpinProfile::Kind::spin_up) {
+    hub["profile"] = "spin-up";
+    hub["spin_up_speed"] = profile.spin_up_speed();
+    hub["spin_up_time"] = profile.spin_up_time();
+  } else {
+    hub["profile"] = "table";
+    hub["speed_file"] = profile.source();
+    hub["rows"] = profile.times().size();
+    hub["final_speed"] = profile.spin_up_speed();
+  }
+  const std::unique_ptr<DynamicsWorkspace> workspace = driven->make_workspace();
+  Eigen::VectorXd derivative(driven->num_states());
+  hub["final_drive_torque"] =
+      driven->drive_torque(sim.end_time, sim.final_state, sim.final_input, derivative, *workspace);
+  return hub;
+}
+
+}  // namespace
+
 RunOutcome run_case(const RunConfig& config, const Dynamics& plant_dynamics,
                     Controller& controller_object, Recorder& output, const RunHooks& hooks) {
   const Dynamics* plant = &plant_dynamics;
+  // A caller's free plant for a prescribed configuration (the Python bindings): driven here.
+  std::optional<PrescribedHub> driven;
+  if (config.hub.profile && !plant_dynamics.time_dependent()) {
+    const auto* system = dynamic_cast<const HubBeamSystem*>(&plant_dynamics);
+    if (system == nullptr) {
+      throw std::invalid_argument("run_case: hub.motion = \"prescribed\" needs a HubBeamSystem");
+    }
+    driven.emplace(*system, *config.hub.profile);
+    plant = &*driven;
+  }
   Controller* controller = &controller_object;
   const Eigen::VectorXd initial = initial_state(*plant, config.initial);
   SimulationOptions options;
@@ -157,6 +202,7 @@ RunOutcome run_case(const RunConfig& config, const Dynamics& plant_dynamics,
   summary["initial_state"] =
       state_json(*plant, initial, Eigen::VectorXd::Zero(input_index::kCount));
   summary["final_state"] = state_json(*plant, sim.final_state, sim.final_input);
+  summary["hub"] = hub_motion_json(config, *plant, sim);
   summary["max_tip_deflection"] = sim.max_abs_tip_deflection;
   summary["max_tip_deflection_over_length"] = sim.max_abs_tip_deflection / p.length;
   summary["controller"] = to_json(controller->statistics());

@@ -6,6 +6,7 @@
 // (tests/config_test.cpp checks it).
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -14,6 +15,7 @@
 #include "rotorbeam/control/control_options.hpp"
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/parameters.hpp"
+#include "rotorbeam/model/spin_profile.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam {
@@ -31,6 +33,17 @@ struct PolarOptions {
   std::filesystem::path base;  ///< the configuration file's folder: relative files start here
 };
 
+/// [hub] motion: free, or driven at a prescribed speed (docs/model.md (D90)); RunConfig's
+/// validation builds `profile` for a prescribed hub (reading speed_file).
+struct HubMotionOptions {
+  HubMotion motion = HubMotion::free;
+  double spin_up_speed = 80.0;  ///< ω_s of the smooth spin-up [rad/s]
+  double spin_up_time = 1.0;    ///< T_s of the smooth spin-up [s]
+  std::string speed_file;       ///< a (t, θ̇) CSV instead of the spin-up, as given ("": none)
+  std::filesystem::path base;   ///< the configuration file's folder: relative files start here
+  std::shared_ptr<const SpinProfile> profile;  ///< prescribed: the speed θ̇(t)
+};
+
 struct RunConfig {
   std::string name = "run";  ///< the configuration file's stem: default output folder name
   /// The defaults of every option are the key table's: the physical rotor (centrifugal
@@ -38,7 +51,8 @@ struct RunConfig {
   /// the linear polar, §13). The paper's model is the preset "paper" (paper_preset()).
   Parameters parameters;
   DiscretizationOptions discretization;
-  PolarOptions polar;  ///< the blade element's polar (aerodynamics.polar …)
+  PolarOptions polar;    ///< the blade element's polar (aerodynamics.polar …)
+  HubMotionOptions hub;  ///< [hub] motion and its prescribed speed
   InitialConditions initial;
   ControlOptions control;
   TimeOptions time;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rotorbeam/model/dynamics.hpp"
+#include "rotorbeam/model/prescribed_hub.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam {
@@ -33,11 +34,13 @@ void write_json_atomically(const std::filesystem::path& path, const nlohmann::js
 void write_text_atomically(const std::filesystem::path& path, const std::string& text,
                            bool sync = true);
 
-/// timeseries.csv: t,h,hdot,theta,thetadot,force,torque,tip_deflection,tip_velocity
+/// timeseries.csv: t,h,hdot,theta,thetadot,force,torque,tip_deflection,tip_velocity, and with
+/// a prescribed hub drive_torque, the torque the drive supplies [N·m] (docs/model.md (D92)).
 /// beam.csv: t, then v(x) at each output station; the header row gives the stations [m].
 class CsvRecorder final : public Recorder {
  public:
-  /// InputError if the files cannot be created.
+  /// InputError if the files cannot be created. `dynamics` a PrescribedHub: the drive_torque
+  /// column too.
   CsvRecorder(const std::filesystem::path& directory, const Dynamics& dynamics);
   /// Writes and flushes one row to each file; RunError if writing fails (e.g. disk full).
   void record(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
@@ -49,6 +52,9 @@ class CsvRecorder final : public Recorder {
     void operator()(std::FILE* file) const { std::fclose(file); }
   };
   const Dynamics& dynamics_;
+  const PrescribedHub* drive_ = nullptr;  ///< a prescribed hub's, for drive_torque
+  std::unique_ptr<DynamicsWorkspace> drive_workspace_;
+  Eigen::VectorXd drive_derivative_;  ///< ẋ, the drive torque's by-product
   Eigen::VectorXd stations_;
   std::unique_ptr<std::FILE, FileCloser> timeseries_;
   std::unique_ptr<std::FILE, FileCloser> beam_;

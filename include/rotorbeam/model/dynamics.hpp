@@ -125,6 +125,25 @@ class Dynamics {
                               Eigen::Ref<Eigen::MatrixXd> jacobian,
                               DynamicsWorkspace& workspace) const = 0;
 
+  /// Whether f depends on the time t as well (a prescribed hub, docs/model.md (D90)–(D93)). The
+  /// time loops always evaluate through derivative_at and state_jacobian_at, which for a model
+  /// that does not depend on time are derivative and state_jacobian.
+  virtual bool time_dependent() const { return false; }
+  /// ẋ = f(t, x, u) at time t [s]. No allocation.
+  virtual void derivative_at(double /*time*/, const Eigen::Ref<const Eigen::VectorXd>& state,
+                             const Eigen::Ref<const Eigen::VectorXd>& input,
+                             Eigen::Ref<Eigen::VectorXd> state_derivative,
+                             DynamicsWorkspace& workspace) const {
+    derivative(state, input, state_derivative, workspace);
+  }
+  /// ∂f/∂x at (t, x, u). No allocation.
+  virtual void state_jacobian_at(double /*time*/, const Eigen::Ref<const Eigen::VectorXd>& state,
+                                 const Eigen::Ref<const Eigen::VectorXd>& input,
+                                 Eigen::Ref<Eigen::MatrixXd> jacobian,
+                                 DynamicsWorkspace& workspace) const {
+    state_jacobian(state, input, jacobian, workspace);
+  }
+
   /// ∂f/∂u = [0; M(q)⁻¹ B_q] in the interleaved layout, num_states × 2. No allocation.
   virtual void input_matrix(const Eigen::Ref<const Eigen::VectorXd>& state,
                             Eigen::Ref<Eigen::MatrixXd> input_matrix,

@@ -47,6 +47,21 @@ class HubBeamSystem : public Dynamics {
                     DynamicsWorkspace& workspace) const override;
   void trim(double angular_velocity, double climb_rate, bool hold_height, TrimState& trim_state,
             DynamicsWorkspace& workspace) const override;
+  /// ẋ of the driven hub (docs/model.md (D91)–(D92)): the spin acceleration θ̈ [rad/s²] is given,
+  /// so the θ̇ row is θ̈, and ḧ, c̈ and the torque T_d [N·m] solve M q̈ = b + B_q u + e_θ T_d, the
+  /// rows other than θ's first. Returns T_d, what the drive adds to the input's torque. O(n),
+  /// no allocation.
+  double driven_derivative(const Eigen::Ref<const Eigen::VectorXd>& state,
+                           const Eigen::Ref<const Eigen::VectorXd>& input,
+                           double angular_acceleration,
+                           Eigen::Ref<Eigen::VectorXd> state_derivative,
+                           DynamicsWorkspace& workspace) const;
+  /// ∂f/∂x of driven_derivative (D93): θ̈ is a function of time alone, so the θ̇ row is zero and
+  /// the other rows solve M's rows without θ's. No allocation.
+  void driven_state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
+                             const Eigen::Ref<const Eigen::VectorXd>& input,
+                             Eigen::Ref<Eigen::MatrixXd> jacobian,
+                             DynamicsWorkspace& workspace) const;
   Eigen::VectorXd generalized_momentum(
       const Eigen::Ref<const Eigen::VectorXd>& state) const override;
   double energy(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
@@ -155,6 +170,19 @@ class HubBeamSystem : public Dynamics {
   void accelerations(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
                      double tension_inertia, const Eigen::Ref<const Eigen::VectorXd>& forces,
                      Eigen::Ref<Eigen::VectorXd> accelerations) const;
+  /// The driven hub's solve (D91)–(D92) (hub_beam_mass.cpp): ḧ, c̈ into `accelerations` (θ̈
+  /// given, copied to entry 1) from the forces b (with B_q u); returns the drive torque T_d
+  /// [N·m]. O(n), no allocation.
+  double driven_accelerations(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
+                              double tension_inertia,
+                              const Eigen::Ref<const Eigen::VectorXd>& forces,
+                              double angular_acceleration,
+                              Eigen::Ref<Eigen::VectorXd> accelerations) const;
+  /// state_jacobian, of the free hub or (driven) of driven_state_jacobian.
+  void fill_state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
+                           const Eigen::Ref<const Eigen::VectorXd>& input,
+                           Eigen::Ref<Eigen::MatrixXd> jacobian, Workspace& workspace,
+                           bool driven) const;
   /// The air loads from the section speeds in the workspace (hub_beam_system.cpp).
   std::pair<double, double> air_loads(double climb_rate, Workspace& workspace) const;
   /// Aerodynamic loads on the grid and the forces of (D24) (b in M q̈ = b + B_q u). Leaves

@@ -43,9 +43,13 @@ class Integrator {
   Integrator& operator=(const Integrator&) = delete;
 
   const Dynamics& dynamics() const { return dynamics_; }
-  /// Advances `state` by one step of `step` [s] with `input` held. No allocation.
-  virtual void step(const Eigen::Ref<const Eigen::VectorXd>& input, double step,
+  /// Advances `state` from time `time` [s] by one step of `step` [s] with `input` held (the
+  /// time matters to a model that depends on it, Dynamics::time_dependent()). No allocation.
+  virtual void step(double time, const Eigen::Ref<const Eigen::VectorXd>& input, double step,
                     Eigen::Ref<Eigen::VectorXd> state) = 0;
+  /// The same for a model that does not depend on time (std::logic_error for one that does).
+  void step(const Eigen::Ref<const Eigen::VectorXd>& input, double step,
+            Eigen::Ref<Eigen::VectorXd> state);
   virtual int order() const = 0;
   virtual std::string name() const = 0;
   /// The largest stable step as a multiple of 1/ω_max on the imaginary axis [-].
@@ -75,7 +79,8 @@ class RungeKutta4 final : public Integrator {
  public:
   /// Sizes the stages and the dynamics' workspace once (allocates).
   explicit RungeKutta4(const Dynamics& dynamics);
-  void step(const Eigen::Ref<const Eigen::VectorXd>& input, double step,
+  using Integrator::step;
+  void step(double time, const Eigen::Ref<const Eigen::VectorXd>& input, double step,
             Eigen::Ref<Eigen::VectorXd> state) override;
   int order() const override { return 4; }
   std::string name() const override { return to_string(IntegratorKind::rk4); }
