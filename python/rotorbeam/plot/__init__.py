@@ -335,11 +335,15 @@ class RunFiles:
         series = self.directory / "timeseries.csv"
         if not series.is_file():
             raise FileNotFoundError(f"{self.directory}: no timeseries.csv (not the output directory of a run)")
-        rows = _read_numeric_rows(series, len(self.COLUMNS))
+        with open(series, newline="") as f:
+            header = next(csv.reader(f), [])
+        # A prescribed hub's run has one more column, drive_torque [N·m] (docs/model.md §17).
+        extra = ("drive_torque",) if header[len(self.COLUMNS):] == ["drive_torque"] else ()
+        rows = _read_numeric_rows(series, len(self.COLUMNS) + len(extra))
         if not rows:
             raise ValueError(f"{series}: no rows")
         data = np.array(rows, dtype=float)
-        for k, name in enumerate(self.COLUMNS):
+        for k, name in enumerate(self.COLUMNS + extra):
             setattr(self, name, data[:, k])
         beam_file = self.directory / "beam.csv"
         self.x = np.zeros(0)
