@@ -141,6 +141,15 @@ const std::map<std::string, Generator>& generators() {
     };
     g["hub.mass"] = scaled(1.0, 0.15);  // tiny and huge hubs
     g["hub.inertia"] = scaled(0.005, 0.15);
+    // A driven hub sometimes, in open loop only (the SDRE needs the torque as an input).
+    g["hub.motion"] = [](Random& r, const Values&, const Shape& s) {
+      return quoted(!s.sdre && r.chance(0.2) ? "prescribed" : "free");
+    };
+    g["hub.spin_up_speed"] = uniform(0.0, 100.0);
+    g["hub.spin_up_time"] = [](Random& r, const Values&, const Shape&) {
+      return number_text(r.log_uniform(0.01, 2.0));
+    };
+    g["hub.speed_file"] = [](Random&, const Values&, const Shape&) { return quoted(""); };
     g["environment.gravity"] = uniform(0.0, 20.0);
     g["environment.air_density"] = [](Random& r, const Values&, const Shape&) {
       return number_text(r.chance(0.1) ? 0.0 : 1.184 * r.log_uniform(0.5, 2.0));
@@ -196,13 +205,19 @@ const std::map<std::string, Generator>& generators() {
     g["initial.height"] = uniform(-1.0, 1.0);
     g["initial.climb_rate"] = uniform(-1.0, 1.0);
     g["initial.angle_deg"] = uniform(-180.0, 180.0);
-    g["initial.angular_velocity"] = uniform(0.0, 100.0);
+    g["initial.angular_velocity"] = [](Random& r, const Values& v, const Shape&) {
+      // A driven hub starts at the spin-up's θ̇(0) = 0.
+      return number_text(is(v, "hub.motion", "prescribed") ? 0.0 : r.uniform(0.0, 100.0));
+    };
     g["initial.tip_deflection"] = [](Random& r, const Values& v, const Shape&) {
       // "" leaves the key out: the default −0.0630·cos α.
       if (r.chance(0.5)) return std::string();
       return number_text(r.uniform(-0.05, 0.05) * as_number(v, "beam.length"));
     };
-    g["control.torque"] = uniform(-1.0, 1.0);
+    g["control.torque"] = [](Random& r, const Values& v, const Shape&) {
+      // A driven hub's torque is the drive's, not an input.
+      return number_text(is(v, "hub.motion", "prescribed") ? 0.0 : r.uniform(-1.0, 1.0));
+    };
     g["control.force"] = uniform(-20.0, 20.0);
     g["control.omega_ref"] = uniform(0.0, 100.0);
     g["control.ramp_time"] = [](Random& r, const Values&, const Shape&) {
