@@ -92,7 +92,8 @@ target_link_libraries(rotorbeam_control PUBLIC rotorbeam_model rotorbeam_care PR
 rotorbeam_module(simulation simulation)
 target_link_libraries(rotorbeam_simulation PUBLIC rotorbeam_control rotorbeam_model PRIVATE fmt::fmt
   SUNDIALS::arkode_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  ${LAPACKE_LIBRARY} LAPACK::LAPACK)
 
 # analysis: the linear analyses of the rotor: frequencies at speed, Campbell diagram,
 # linearization about trim with the SDRE gain.

@@ -27,7 +27,8 @@ foreach(source ${TEST_SOURCES})
     target_link_libraries(${name} PRIVATE rotorbeam::care rotorbeam::care_json GTest::gtest_main)
   else()
     target_link_libraries(${name} PRIVATE rotorbeam::rotorbeam GTest::gtest_main)
-    if(name STREQUAL "beam_eigenvalues_test" OR name STREQUAL "error_controlled_integrators_test")
+    if(name STREQUAL "beam_eigenvalues_test" OR name STREQUAL "error_controlled_integrators_test"
+       OR name STREQUAL "structured_newton_solver_test")
       target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)  # a private helper
     endif()
     if(name MATCHES "^cli_")

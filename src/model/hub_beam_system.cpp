@@ -102,6 +102,8 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
   /// centrifugal softening ω² sin²α at which the trim has no stable equilibrium. Not at
   /// construction, which would cost a dense eigenproblem (seconds at N = 1001) per model.
   double lowest_stiffness_eigenvalue = -1.0;
+  /// Where state_jacobian also writes its pieces (force_jacobian), or nullptr
+  ForceJacobian* jacobian_parts = nullptr;
 };
 
 std::unique_ptr<DynamicsWorkspace> HubBeamSystem::make_workspace() const {
@@ -113,6 +115,10 @@ HubBeamSystem::Workspace& HubBeamSystem::own(DynamicsWorkspace& workspace) const
   if (&workspace.owner() != this) [[unlikely]]
     throw_foreign_workspace(to_string(method()));
   return static_cast<Workspace&>(workspace);
+}
+
+void HubBeamSystem::keep_jacobian_parts(DynamicsWorkspace& workspace, ForceJacobian* parts) const {
+  own(workspace).jacobian_parts = parts;
 }
 
 HubBeamSystem::HubBeamSystem(const Parameters& parameters,
@@ -413,7 +419,10 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
     inflow_forces[1] = -(arms * grid_drag_dp.array()).sum();
     project_from_grid(grid_normal_dp, inflow_forces.tail(n));
   }
+  ForceJacobian* const parts = ws.jacobian_parts;
+  if (parts != nullptr && uniform_inflow) parts->inflow_forces = inflow_forces;
   const auto store_column = [&](int state_column) {
+    if (parts != nullptr) parts->local.col(state_column) = db;  // before the inflow's term
     if (uniform_inflow) {
       const UniformInflow& v = ws.inflow;
       const double by_climb = state_column == state_index::kClimbRate ? v.by_climb_speed : 0.0;
@@ -428,6 +437,7 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
         rate = (v.by_thrust * db[0] + by_climb) / (1.0 - v.by_thrust * thrust_by_inflow);
       }
       db += rate * inflow_forces;
+      if (parts != nullptr) parts->inflow_rates[state_column] = rate;
     }
     accelerations(coordinates, db, column);
     jacobian(state_index::kClimbRate, state_column) = column[0];

@@ -22,6 +22,7 @@
 
 #include "rotorbeam/aero/aerodynamic_model.hpp"
 #include "rotorbeam/model/dynamics.hpp"
+#include "rotorbeam/model/force_jacobian.hpp"
 
 namespace rotorbeam {
 
@@ -55,6 +56,13 @@ class HubBeamSystem : public Dynamics {
     return beam_mass_ / parameters_.mass_per_length();
   }
   double highest_frequency() const override;
+  /// state_jacobian, and the same ∂f/∂x in the pieces of a structured Newton solver (the force
+  /// Jacobian's local part, the inflow's rank-one part, the arrow M(q)); `parts` is resized
+  /// (allocating once). O(n²), as state_jacobian (src/model/force_jacobian.cpp).
+  void force_jacobian(const Eigen::Ref<const Eigen::VectorXd>& state,
+                      const Eigen::Ref<const Eigen::VectorXd>& input,
+                      Eigen::Ref<Eigen::MatrixXd> jacobian, ForceJacobian& parts,
+                      DynamicsWorkspace& workspace) const;
 
   /// The dense, symmetric mass matrix M(q) in q = [h, θ, c] of the N_b-blade rotor (D74) (for
   /// tests and diagnostics only).
@@ -146,6 +154,8 @@ class HubBeamSystem : public Dynamics {
   class Workspace;
   /// `workspace` as this system's own; std::invalid_argument if another object made it.
   Workspace& own(DynamicsWorkspace& workspace) const;
+  /// Makes state_jacobian on `workspace` also fill `parts` (nullptr: stop).
+  void keep_jacobian_parts(DynamicsWorkspace& workspace, ForceJacobian* parts) const;
 
   /// Accelerations q̈ from the generalized forces b (already including B_q u).
   void accelerations(const Eigen::Ref<const Eigen::VectorXd>& beam_coordinates,
