@@ -5,6 +5,8 @@
 // the dense Jacobian (M⁻¹ (local + u rᵀ) = the acceleration rows), and the beam blocks are
 // banded (half-bandwidth 2: the stencils and the strip loads).
 
+#include "simulation/structured_newton_solver.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -13,7 +15,6 @@
 
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
-#include "simulation/structured_newton_solver.hpp"
 #include "test_support.hpp"
 
 namespace rotorbeam {
@@ -29,7 +30,9 @@ struct Case {
 
 std::string name(const ::testing::TestParamInfo<Case>& info) {
   const Case& c = info.param;
-  const char* air = c.air == Air::flat_plate ? "FlatPlate" : c.air == Air::bemt ? "Bemt" : "Uniform";
+  const char* air = c.air == Air::flat_plate ? "FlatPlate"
+                    : c.air == Air::bemt     ? "Bemt"
+                                             : "Uniform";
   return std::string(air) + (c.stiffened ? "Stiffened" : "Plain") +
          (c.tip_load_points > 0 ? "TipPoints" : "");
 }
@@ -66,8 +69,7 @@ TEST_P(StructuredNewtonSolverTest, MatchesTheDenseSolve) {
   // second evaluation begins from the first's answer).
   Eigen::MatrixXd reference(size, size);
   system->state_jacobian(state, input, reference, *workspace);
-  EXPECT_LE((jacobian - reference).cwiseAbs().maxCoeff(),
-            1e-12 * reference.cwiseAbs().maxCoeff());
+  EXPECT_LE((jacobian - reference).cwiseAbs().maxCoeff(), 1e-12 * reference.cwiseAbs().maxCoeff());
 
   // The pieces: M (local + u rᵀ) in the acceleration rows, q order.
   const Eigen::MatrixXd mass =
@@ -109,11 +111,10 @@ TEST_P(StructuredNewtonSolverTest, MatchesTheDenseSolve) {
 
 INSTANTIATE_TEST_SUITE_P(FiniteDifferences, StructuredNewtonSolverTest,
                          ::testing::Values(Case{Air::flat_plate, false, 0},
-                                           Case{Air::flat_plate, true, 0},
-                                           Case{Air::bemt, true, 0}, Case{Air::bemt, false, 0},
-                                           Case{Air::uniform, true, 0},
-                                           Case{Air::uniform, false, 0},
-                                           Case{Air::bemt, true, 8}, Case{Air::uniform, true, 8}),
+                                           Case{Air::flat_plate, true, 0}, Case{Air::bemt, true, 0},
+                                           Case{Air::bemt, false, 0}, Case{Air::uniform, true, 0},
+                                           Case{Air::uniform, false, 0}, Case{Air::bemt, true, 8},
+                                           Case{Air::uniform, true, 8}),
                          name);
 
 }  // namespace

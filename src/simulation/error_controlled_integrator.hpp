@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <memory>
 
+#include "rotorbeam/model/force_jacobian.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
 namespace rotorbeam {
@@ -23,6 +24,13 @@ class OdeSystem {
   /// ∂f/∂x, size() × size() (used by the implicit integrator only).
   virtual void jacobian(double time, const Eigen::Ref<const Eigen::VectorXd>& state,
                         Eigen::Ref<Eigen::MatrixXd> jacobian) = 0;
+  /// Whether force_jacobian() gives ∂f/∂x also in the pieces of the structured Newton solver
+  /// (a finite-difference hub–beam system); if not, the implicit integrator factors jacobian()
+  /// by a dense LU.
+  virtual bool has_force_jacobian() const { return false; }
+  /// jacobian(), and its pieces (include/rotorbeam/model/force_jacobian.hpp).
+  virtual void force_jacobian(double /*time*/, const Eigen::Ref<const Eigen::VectorXd>& /*state*/,
+                              Eigen::Ref<Eigen::MatrixXd> /*jacobian*/, ForceJacobian& /*parts*/) {}
   /// How many root functions g there are (0: none).
   virtual int num_roots() const { return 0; }
   virtual void roots(double /*time*/, const Eigen::Ref<const Eigen::VectorXd>& /*state*/,
@@ -59,7 +67,8 @@ std::unique_ptr<ErrorControlledIntegrator> make_adaptive_integrator(
     OdeSystem& system, double time, const Eigen::Ref<const Eigen::VectorXd>& state, double rtol,
     double atol);
 
-/// CVODE variable-order (1–5) BDF, Newton iterations with the OdeSystem's Jacobian and a
+/// CVODE variable-order BDF, Newton iterations with the OdeSystem's Jacobian, solved by the
+/// structured solver if the system has its pieces (structured_newton_solver.hpp), else by a
 /// SUNDIALS dense LU.
 std::unique_ptr<ErrorControlledIntegrator> make_implicit_integrator(
     OdeSystem& system, double time, const Eigen::Ref<const Eigen::VectorXd>& state, double rtol,

@@ -10,46 +10,10 @@
 
 #include "common/format.hpp"
 #include "error_controlled_integrator.hpp"
+#include "held_input_system.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
-
-namespace {
-
-/// ẋ = f(x, u) with the input held, its Jacobian, and the roots v(L) − limit, v(L) + limit.
-class HeldInputSystem final : public OdeSystem {
- public:
-  HeldInputSystem(const Dynamics& dynamics, const Eigen::VectorXd& input, double deflection_limit)
-      : dynamics_(dynamics),
-        input_(input),
-        workspace_(dynamics.make_workspace()),
-        length_(dynamics.parameters().length),
-        limit_(deflection_limit) {}
-  int size() const override { return dynamics_.num_states(); }
-  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& state,
-           Eigen::Ref<Eigen::VectorXd> state_derivative) override {
-    dynamics_.derivative(state, input_, state_derivative, *workspace_);
-  }
-  void jacobian(double, const Eigen::Ref<const Eigen::VectorXd>& state,
-                Eigen::Ref<Eigen::MatrixXd> jacobian) override {
-    dynamics_.state_jacobian(state, input_, jacobian, *workspace_);
-  }
-  int num_roots() const override { return 2; }
-  void roots(double, const Eigen::Ref<const Eigen::VectorXd>& state,
-             Eigen::Ref<Eigen::VectorXd> values) override {
-    const double tip = dynamics_.deflection(state, length_);  // [m]
-    values << tip - limit_, tip + limit_;
-  }
-
- private:
-  const Dynamics& dynamics_;
-  const Eigen::VectorXd& input_;  // the held input, changed by the loop between samples
-  std::unique_ptr<DynamicsWorkspace> workspace_;
-  double length_;  // [m]
-  double limit_;   // [m]
-};
-
-}  // namespace
 
 SimulationSummary simulate_error_controlled(const Dynamics& dynamics, Controller& controller,
                                             const Eigen::Ref<const Eigen::VectorXd>& initial_state,

@@ -63,8 +63,7 @@ double StructuredNewtonSolver::reduced(int i, int j) const {
   if (i == j) {
     mass = i == 0 ? parts_.height_mass : i == 1 ? parts_.angle_inertia : parts_.beam_mass[i - 2];
   } else if (i < 2 && j >= 2) {
-    mass = parts_.blades *
-           (i == 0 ? parts_.height_coupling[j - 2] : parts_.angle_coupling[j - 2]);
+    mass = parts_.blades * (i == 0 ? parts_.height_coupling[j - 2] : parts_.angle_coupling[j - 2]);
   } else if (j < 2 && i >= 2) {
     mass = j == 0 ? parts_.height_coupling[i - 2] : parts_.angle_coupling[i - 2];
   }
@@ -80,8 +79,8 @@ bool StructuredNewtonSolver::factor(double gamma) {
       band_[static_cast<std::size_t>(kl + ku + i - j + j * ldab)] = reduced(2 + i, 2 + j);
     }
   }
-  if (n_ > 0 && LAPACKE_dgbtrf(LAPACK_COL_MAJOR, n_, n_, kl, ku, band_.data(), ldab,
-                               pivots_.data()) != 0) {
+  if (n_ > 0 && LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, n_, n_, kl, ku, band_.data(), ldab,
+                                    pivots_.data()) != 0) {
     return false;
   }
   // The border: h, θ and z = wᵀ x_p with G = G_local + u wᵀ, w = −(γ r_v + γ² r_q).
@@ -99,8 +98,8 @@ bool StructuredNewtonSolver::factor(double gamma) {
   }
   corner_ << reduced(0, 0), reduced(0, 1), u[0], reduced(1, 0), reduced(1, 1), u[1], w(0), w(1),
       -1.0;
-  if (n_ > 0 && LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', n_, kl, ku, 3, band_.data(), ldab,
-                               pivots_.data(), border_columns_.data(), n_) != 0) {
+  if (n_ > 0 && LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', n_, kl, ku, 3, band_.data(), ldab,
+                                    pivots_.data(), border_columns_.data(), n_) != 0) {
     return false;
   }
   const Eigen::Matrix3d schur = corner_ - border_rows_ * border_columns_;
@@ -134,13 +133,12 @@ void StructuredNewtonSolver::solve(const Eigen::Ref<const Eigen::VectorXd>& b,
   // Bordered band solve: y = G_cc⁻¹ rhs_c, (H − F Y) s = rhs_b − F y, x_c = y − Y s.
   beam_ = rhs_.tail(n_);
   if (n_ > 0) {
-    LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', n_, kl, ku, 1, band_.data(), ldab, pivots_.data(),
-                   beam_.data(), n_);
+    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', n_, kl, ku, 1, band_.data(), ldab, pivots_.data(),
+                        beam_.data(), n_);
   }
-  const Eigen::Vector3d border_rhs =
-      Eigen::Vector3d(rhs_[0], rhs_[1], 0.0) - border_rows_ * beam_;
+  const Eigen::Vector3d border_rhs = Eigen::Vector3d(rhs_[0], rhs_[1], 0.0) - border_rows_ * beam_;
   const Eigen::Vector3d border = schur_.solve(border_rhs);
-  beam_ -= border_columns_ * border;
+  beam_.noalias() -= border_columns_ * border;
   rates_[0] = border[0];
   rates_[1] = border[1];
   rates_.tail(n_) = beam_;

@@ -41,12 +41,12 @@ class StructuredNewtonSolver {
   double reduced(int i, int j) const;
 
   ForceJacobian parts_;
-  Eigen::MatrixXd position_, velocity_;  // Pq, Pv: local parts, (n + 2)², q order
+  Eigen::MatrixXd position_, velocity_;              // Pq, Pv: local parts, (n + 2)², q order
   Eigen::VectorXd position_rates_, velocity_rates_;  // the inflow's dv_i/dq, dv_i/dq̇
   int n_ = 0;                                        // beam coordinates
   int bandwidth_ = 0;
   double gamma_ = 0.0;
-  std::vector<double> band_;       // the beam block of G, LAPACK band storage
+  std::vector<double> band_;  // the beam block of G, LAPACK band storage
   std::vector<lapack_int> pivots_;
   Eigen::Matrix<double, Eigen::Dynamic, 3> border_columns_;  // E, then G_cc⁻¹ E
   Eigen::Matrix<double, 3, Eigen::Dynamic> border_rows_;     // F
