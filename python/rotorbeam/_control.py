@@ -88,8 +88,19 @@ class Simulation:
       in between, as the CLI's time loop; returns a RunResult of the rows it recorded (at the
       output interval of [time] and at t), with status "ok", "diverged", "deflection-limit",
       "controller-failed" or "interrupted" (Ctrl-C);
+    - ``sim.advance(t, u)``: a step to time t with u held (rk4: to the first step at or past
+      t);
     - ``sim.state`` (a copy; assignable), ``sim.t``, ``sim.input``, ``sim.deflection(x)``,
-      ``sim.history()`` (every row so far, the current instant included).
+      ``sim.history()`` (every row so far, the current instant included),
+      ``sim.integrator`` and ``sim.integrator_statistics()`` (steps, rejected steps, f and
+      Jacobian evaluations).
+
+    With ``time.integrator = "adaptive"`` or ``"implicit"`` the integrator chooses its own
+    steps (to time.rtol, time.atol): ``dt`` is then the output interval, ``step(u, k)`` advances
+    k output intervals, ``advance(t)`` to t exactly, and ``run_until`` needs a sampled
+    controller (``rate_hz`` > 0, or control.rate_hz), held between samples; the rows come from
+    the integrator's dense output, and the deflection limit is located to the tolerance
+    (docs/integrators.md).
 
     A fresh Simulation run to time.end with the configuration's controller gives the rows of
     ``rotorbeam.run(cfg)``.
@@ -147,6 +158,19 @@ class Simulation:
     def step(self, u: Optional[Sequence[float]] = None, steps: int = 1) -> None:
         """``steps`` integration steps with the input u = [F, T] (or a torque T) held."""
         self._native.step(None if u is None else np.atleast_1d(np.asarray(u, dtype=float)), int(steps))
+
+    def advance(self, t: float, u: Optional[Sequence[float]] = None) -> None:
+        """A step to time ``t`` [s] with the input u = [F, T] (or a torque T) held."""
+        self._native.advance(float(t), None if u is None else np.atleast_1d(np.asarray(u, dtype=float)))
+
+    @property
+    def integrator(self) -> str:
+        """time.integrator: "rk4", "adaptive" or "implicit"."""
+        return self._native.integrator
+
+    def integrator_statistics(self) -> Dict[str, int]:
+        """Steps, rejected steps, f and Jacobian evaluations so far."""
+        return dict(self._native.integrator_statistics())
 
     def run_until(self, t: float, controller: ControllerLike = None, rate_hz: Optional[float] = None) -> RunResult:
         """Steps to time ``t`` [s] under ``controller`` (None: the input held); see the class."""

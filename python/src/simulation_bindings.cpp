@@ -6,6 +6,11 @@
 // the output interval and at the end, the same stops (non-finite state, deflection limit,
 // controller failure, interrupt). A fresh Simulation run to time.end
 // with the configuration's controller gives the rows of rotorbeam.run.
+//
+// With time.integrator = "adaptive" | "implicit" the plant is stepped by a HeldInputStepper
+// (a step to a given time, the integrator choosing its own steps): step() advances by whole
+// output intervals, advance() to any time, run_until() samples the controller at its rate
+// (required > 0) and holds it, as the CLI's error-controlled loop; rows from the dense output.
 #include <chrono>
 #include <cmath>
 
@@ -16,6 +21,7 @@
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/controller_json.hpp"
 #include "rotorbeam/model/discretization.hpp"
+#include "rotorbeam/simulation/held_input_stepper.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 
 namespace rotorbeam::python {
@@ -33,16 +39,35 @@ class Simulation {
   explicit Simulation(const RunConfig& config)
       : config_(config),
         plant_(make_discretization(config.parameters, config.discretization)),
-        integrator_(make_integrator(config.time.integrator, *plant_)),
-        timing_(resolve_timing(*plant_, *integrator_, config.time)),
         state_(initial_state(*plant_, config.initial)),
         input_(Eigen::VectorXd::Zero(input_index::kCount)),
         deflection_limit_(config.deflection_limit > 0.0 ? config.deflection_limit
                                                         : config.parameters.length),
-        recorder_(*plant_) {}
+        recorder_(*plant_) {
+    if (config.time.error_controlled()) {
+      timing_ = resolve_timing(*plant_, config.time);
+      stepper_ = std::make_unique<HeldInputStepper>(*plant_, config.time, deflection_limit_);
+    } else {
+      integrator_ = make_integrator(config.time.integrator, *plant_);
+      timing_ = resolve_timing(*plant_, *integrator_, config.time);
+    }
+  }
 
-  double time() const { return static_cast<double>(step_index_) * timing_.step; }
-  double step_size() const { return timing_.step; }
+  double time() const { return stepper_ ? time_ : static_cast<double>(step_index_) * timing_.step; }
+  /// rk4's step; with an error-controlled integrator the output interval, step()'s unit.
+  double step_size() const { return stepper_ ? timing_.output_interval : timing_.step; }
+  const char* integrator_name() const { return to_string(config_.time.integrator); }
+  py::dict integrator_statistics() const {
+    const IntegratorStatistics s = stepper_
+                                       ? stepper_->statistics()
+                                       : IntegratorStatistics{step_index_, 0, 4 * step_index_, 0};
+    py::dict out;
+    out["steps"] = s.steps;
+    out["rejected_steps"] = s.rejected_steps;
+    out["rhs_evaluations"] = s.rhs_evaluations;
+    out["jacobian_evaluations"] = s.jacobian_evaluations;
+    return out;
+  }
   double output_interval() const { return timing_.output_interval; }
   long step_index() const { return step_index_; }
   const Eigen::VectorXd& state() const { return state_; }
@@ -61,6 +86,11 @@ class Simulation {
   /// `steps` steps with u held (None: the input held now); RunError at a failure.
   void step(const std::optional<Eigen::VectorXd>& input, long steps) {
     if (input) input_ = checked_input(*input);
+    if (stepper_) {
+      const double interval = timing_.output_interval;
+      advance_to((std::round(time_ / interval) + static_cast<double>(steps)) * interval);
+      return;
+    }
     for (long k = 0; k < steps; ++k) {
       record_if_due();
       SimulationStatus status = SimulationStatus::ok;
@@ -69,11 +99,25 @@ class Simulation {
     }
   }
 
+  /// A step to time `end` [s] with u held (None: the input held now): rk4 to the first step at
+  /// or past it; an error-controlled integrator to `end` exactly. RunError at a failure.
+  void step_to(double end, const std::optional<Eigen::VectorXd>& input) {
+    if (!std::isfinite(end)) throw InputError("advance: the end time must be finite [s]");
+    if (input) input_ = checked_input(*input);
+    if (stepper_) {
+      advance_to(end);
+      return;
+    }
+    step(std::nullopt,
+         std::max(0L, static_cast<long>(std::ceil((end - time()) / timing_.step - 1e-9))));
+  }
+
   /// Runs to `end` [s] with `controller` (nullptr: the input held). Returns the status, the
   /// message and the rows recorded by this call.
   py::dict run_until(double end, Controller* controller, PendingError& pending,
                      std::atomic<bool>& stop, bool catch_sigint) {
     if (!std::isfinite(end)) throw InputError("run_until: the end time must be finite [s]");
+    if (stepper_) return run_error_controlled(end, controller, pending, stop, catch_sigint);
     const double steps_to_end = end / timing_.step;
     if (steps_to_end > TimeOptions::kMaxSteps) throw InputError("run_until: more than 1e10 steps");
     const long last_step = std::max(step_index_, static_cast<long>(std::ceil(steps_to_end - 1e-9)));
@@ -134,6 +178,13 @@ class Simulation {
 
   /// A row for the current step, unless it has one (with the input held now).
   void record_now() {
+    if (stepper_) {
+      if (!(last_recorded_time_ >= time_)) {
+        recorder_.record(time_, state_, input_);
+        last_recorded_time_ = time_;
+      }
+      return;
+    }
     if (last_recorded_ < step_index_) {
       recorder_.record(time(), state_, input_);
       last_recorded_ = step_index_;
@@ -175,8 +226,87 @@ class Simulation {
     return true;
   }
 
+  /// run_until with the error-controlled integrator: samples at the controller's period.
+  py::dict run_error_controlled(double end, Controller* controller, PendingError& pending,
+                                std::atomic<bool>& stop, bool catch_sigint) {
+    const double period = controller != nullptr ? controller->update_period() : 0.0;
+    if (controller != nullptr && period == 0.0) {
+      throw InputError(std::string("time.integrator = \"") + integrator_name() +
+                       "\" steps a controller only at a sample rate: give rate_hz > 0 [Hz] "
+                       "(or control.rate_hz for a library controller)");
+    }
+    const long first_row = recorder_.rows();
+    SimulationStatus status = SimulationStatus::ok;
+    std::string message;
+    long updates = 0;
+    const auto wall_start = std::chrono::steady_clock::now();
+    {
+      SigintGuard guard(&stop, catch_sigint);
+      py::gil_scoped_release release;
+      const double slack = 1e-9 * std::min(timing_.output_interval, period > 0 ? period : 1.0);
+      double next_update = time_;
+      Eigen::VectorXd next_input = input_;
+      while (time_ < end - slack) {
+        if (controller != nullptr && time_ >= next_update - slack) {
+          try {
+            controller->update(time_, state_, next_input);
+          } catch (const RunError& error) {
+            status = SimulationStatus::controller_failed;
+            message = "at t = " + seconds_text(time_) + ": " + error.what();
+            break;
+          }
+          input_ = next_input;
+          ++updates;
+          next_update += period;
+        }
+        if (stop.load()) {
+          status = SimulationStatus::interrupted;
+          message = "interrupted at t = " + seconds_text(time_);
+          break;
+        }
+        if (!advance_to(controller != nullptr ? std::min(next_update, end) : end, &message)) {
+          status = SimulationStatus::deflection_limit;
+          break;
+        }
+      }
+      record_now();
+    }
+    pending.rethrow();
+    py::dict out = recorded_rows(recorder_, first_row, false);
+    out["status"] = to_string(status);
+    out["message"] = message;
+    out["controller_updates"] = updates;
+    out["wall_time"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    out["end_time"] = time_;
+    return out;
+  }
+  /// The error-controlled step to `end` with the input held, rows from the dense output at
+  /// the output interval's multiples; false (with the message) at the deflection limit; a
+  /// RunError without `message`.
+  bool advance_to(double end, std::string* message = nullptr) {
+    record_now();
+    const auto outcome = stepper_->advance(time_, state_, input_, end, timing_.output_interval,
+                                           [this](double t, const Eigen::VectorXd& x) {
+                                             recorder_.record(t, x, input_);
+                                             last_recorded_time_ = t;
+                                           });
+    time_ = outcome.time;
+    if (!outcome.deflection_limit) return true;
+    const double tip = std::abs(plant_->deflection(state_, config_.parameters.length));
+    const std::string text = "the tip deflection |v(L)| = " + std::to_string(tip) +
+                             " m reached the limit of " + std::to_string(deflection_limit_) +
+                             " m at t = " + seconds_text(time_);
+    if (message == nullptr) throw RunError(text);
+    *message = text;
+    return false;
+  }
+
   RunConfig config_;
   std::unique_ptr<HubBeamSystem> plant_;
+  std::unique_ptr<HeldInputStepper> stepper_;  // adaptive, implicit; else integrator_
+  double time_ = 0.0;                          // [s], with stepper_
+  double last_recorded_time_ = -1.0;           // [s], with stepper_
   std::unique_ptr<Integrator> integrator_;
   ResolvedTiming timing_;
   Eigen::VectorXd state_, last_finite_, input_;
@@ -278,6 +408,9 @@ void bind_simulation(py::module_& m) {
           },
           py::arg("stations"))
       .def("step", &Simulation::step, py::arg("u"), py::arg("steps"))
+      .def("advance", &Simulation::step_to, py::arg("t"), py::arg("u"))
+      .def_property_readonly("integrator", &Simulation::integrator_name)
+      .def("integrator_statistics", &Simulation::integrator_statistics)
       .def(
           "run_until",
           [](Simulation& s, double end, BoundController* bound, py::object callback, double rate_hz,
