@@ -41,28 +41,33 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
   node_points_ = Eigen::VectorXd::LinSpaced(num_nodes, 0.0, length);
   node_weights_ = weights_ * node_spacing_;
   set_up_load_grid(tip_load_points);
-  beam_rotary_inertia_ =
-      rho_a * (node_weights_.array() * (radius + node_points_.array()).square()).sum();
+  if (parameters_.sections) {
+    set_up_nonuniform(radius);
+  } else {
+    beam_rotary_inertia_ =
+        rho_a * (node_weights_.array() * (radius + node_points_.array()).square()).sum();
 
-  // Node j = k + 2 carries coordinate k; m_j = ρA w_j Δx (docs/model.md (D35)).
-  beam_mass_ = rho_a * node_weights_.tail(n);
-  mass_coupling_ = beam_mass_;
-  moment_coupling_ = beam_mass_.cwiseProduct((radius + node_points_.tail(n).array()).matrix());
+    // Node j = k + 2 carries coordinate k; m_j = ρA w_j Δx (docs/model.md (D35)).
+    beam_mass_ = rho_a * node_weights_.tail(n);
+    mass_coupling_ = beam_mass_;
+    moment_coupling_ = beam_mass_.cwiseProduct((radius + node_points_.tail(n).array()).matrix());
 
-  // EI w_j Δx D⁴ with the ghost-node rows of docs/model.md (D34).
-  const double scale = ei / std::pow(node_spacing_, 4);
-  stiffness_band_.assign(n, {1.0, -4.0, 6.0, -4.0, 1.0});
-  stiffness_band_[0] = {0.0, 0.0, 7.0, -4.0, 1.0};       // j = 2 (v_0 = v_2, v_1 = 0)
-  stiffness_band_[1][0] = 0.0;                           // j = 3: v_1 = 0
-  stiffness_band_[n - 2] = {1.0, -4.0, 5.0, -2.0, 0.0};  // j = N−1
-  stiffness_band_[n - 1] = {2.0, -4.0, 2.0, 0.0, 0.0};   // j = N
+    // EI w_j Δx D⁴ with the ghost-node rows of docs/model.md (D34).
+    const double scale = ei / std::pow(node_spacing_, 4);
+    stiffness_band_.assign(n, {1.0, -4.0, 6.0, -4.0, 1.0});
+    stiffness_band_[0] = {0.0, 0.0, 7.0, -4.0, 1.0};       // j = 2 (v_0 = v_2, v_1 = 0)
+    stiffness_band_[1][0] = 0.0;                           // j = 3: v_1 = 0
+    stiffness_band_[n - 2] = {1.0, -4.0, 5.0, -2.0, 0.0};  // j = N−1
+    stiffness_band_[n - 1] = {2.0, -4.0, 2.0, 0.0, 0.0};   // j = N
+    for (int k = 0; k < n; ++k) {
+      for (auto& coefficient : stiffness_band_[k]) coefficient *= scale * node_weights_[k + 1];
+    }
+  }
   stiffness_dense_ = Eigen::MatrixXd::Zero(n, n);
   for (int k = 0; k < n; ++k) {
     for (int d = 0; d < 5; ++d) {
-      auto& coefficient = stiffness_band_[k][d];
-      coefficient *= scale * node_weights_[k + 1];
       const int column = k - 2 + d;
-      if (column >= 0 && column < n) stiffness_dense_(k, column) = coefficient;
+      if (column >= 0 && column < n) stiffness_dense_(k, column) = stiffness_band_[k][d];
     }
   }
   if (parameters_.centrifugal_stiffening) {
@@ -82,6 +87,61 @@ FiniteDifferenceBeam::FiniteDifferenceBeam(const Parameters& parameters,
     }
   }
   finish_setup();
+}
+
+// (D84)–(D85): a table of properties. The masses m_j = m(x_j) w_j Δx, and the bending term in
+// the conservative (moment) form (EI v'')'' ≈ δ²(M)_j / Δx², M_i = EI(x_i) δ²(v)_i / Δx², with
+// the moment at the nodes (where δ² is centred), the clamped root's ghost v_0 = v_2, a
+// moment-free tip M_N = 0 and a shear-free tip M_{N+1} = M_{N−1}. For a constant EI these are
+// the rows of (D34) exactly.
+void FiniteDifferenceBeam::set_up_nonuniform(double radius) {
+  const SectionProperties& sections = *parameters_.sections;
+  const int n = num_coordinates_;
+  const double length = parameters_.length;
+  Eigen::VectorXd node_mass(num_nodes_), node_stiffness(num_nodes_);
+  for (int i = 0; i < num_nodes_; ++i) {
+    const double xi = node_points_[i] / length;
+    node_mass[i] = sections.mass_at(xi);
+    node_stiffness[i] = sections.flatwise_stiffness_at(xi);
+  }
+  const Eigen::ArrayXd arms = radius + node_points_.array();
+  beam_rotary_inertia_ = (node_mass.array() * node_weights_.array() * arms.square()).sum();
+  beam_mass_ = node_mass.tail(n).cwiseProduct(node_weights_.tail(n));
+  mass_coupling_ = beam_mass_;
+  moment_coupling_ = beam_mass_.cwiseProduct(arms.tail(n).matrix());
+  integral_weights_ = node_weights_.tail(n);
+
+  // Moment M_i (node i = 0 … N−1, 0-based) in terms of the coordinates c_{i−1} = v_i, times Δx⁴
+  // over the row's weight: coefficients of c_{i−2}, c_{i−1}, c_i (v_{i−1}, v_i, v_{i+1}).
+  const auto moment = [&](int i, std::array<double, 3>& coefficients) {
+    const double e = node_stiffness[i];
+    coefficients = {e, -2.0 * e, e};
+    if (i == 0) coefficients = {0.0, 0.0, 2.0 * e};  // v_{−1} = v_1 (clamped), v_0 = 0
+    if (i == 1) coefficients[0] = 0.0;               // v_0 = 0
+    if (i >= num_nodes_ - 1) coefficients = {0.0, 0.0, 0.0};  // M at the free tip
+  };
+  const double scale = 1.0 / std::pow(node_spacing_, 4);
+  stiffness_band_.assign(n, {0.0, 0.0, 0.0, 0.0, 0.0});
+  std::array<double, 3> m{};
+  for (int k = 0; k < n; ++k) {
+    const int i = k + 1;  // the row's node
+    auto& row = stiffness_band_[k];
+    // δ²(M)_i = M_{i+1} − 2 M_i + M_{i−1}; at the tip M_{i+1} = M_{i−1}.
+    const bool tip = i == num_nodes_ - 1;
+    const std::array<std::pair<int, double>, 3> terms = {
+        std::pair{i - 1, tip ? 2.0 : 1.0}, std::pair{i, -2.0}, std::pair{i + 1, tip ? 0.0 : 1.0}};
+    for (const auto& [node, factor] : terms) {
+      if (factor == 0.0) continue;
+      moment(node, m);
+      // M_node touches v_{node−1..node+1} = c_{node−2..node}: band offsets node − 2 − (k − 2).
+      for (int e = 0; e < 3; ++e) {
+        const int column = node - 2 + e;
+        if (column < 0 || column >= n) continue;
+        row[column - k + 2] += factor * m[e];
+      }
+    }
+    for (auto& coefficient : row) coefficient *= scale * node_weights_[k + 1];
+  }
 }
 
 // (D35a): the nodes, and with M tip points also x = L − s² for s = i√L/M, i = 1..M − 1

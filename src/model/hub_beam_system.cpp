@@ -49,7 +49,7 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
     aero = system.aerodynamics_->make_workspace(grid_size);
     for (auto* v : {&coordinates, &stiffness, &rhs, &unit, &jacobian_coordinates,
                     &jacobian_velocities, &jacobian_mass_times_c, &jacobian_mass_times_cdot,
-                    &centrifugal, &tension, &tension_rate}) {
+                    &centrifugal, &tension, &tension_rate, &damping}) {
       v->setZero(n);
     }
     for (auto* v :
@@ -82,6 +82,7 @@ class HubBeamSystem::Workspace final : public DynamicsWorkspace {
   // Per beam coordinate (n).
   Eigen::VectorXd coordinates;  ///< c, set by generalized_forces
   Eigen::VectorXd stiffness;    ///< K c
+  Eigen::VectorXd damping;      ///< K ċ, for the damping −μ K ċ (D87)
   Eigen::VectorXd rhs;          ///< ċ in generalized_forces; the trim's right-hand side
   Eigen::VectorXd unit;         ///< e_k
   Eigen::VectorXd jacobian_coordinates, jacobian_velocities, jacobian_mass_times_c,
@@ -132,6 +133,13 @@ HubBeamSystem::HubBeamSystem(const Parameters& parameters,
 
 double HubBeamSystem::tension_function(double x) const {
   const double length = parameters_.length;
+  if (const auto& sections = parameters_.sections) {
+    // (D83): N(x) = L² ∫_ξ¹ m(ξ') (r/L + ξ') dξ', ξ = x/L; past the tip with m(1).
+    const double xi = x / length, offset = parameters_.hub_radius / length;
+    const double integral = xi <= 1.0 ? sections->mass_moment_integral(xi, 1.0, offset)
+                                      : -sections->mass_moment_integral(1.0, xi, offset);
+    return length * length * integral;
+  }
   return parameters_.mass_per_length() *
          (parameters_.hub_radius * (length - x) + 0.5 * (length * length - x * x));
 }
@@ -151,6 +159,13 @@ void HubBeamSystem::finish_setup() {
   if (spin_tension_.size() == 0)
     spin_tension_ = Eigen::MatrixXd::Zero(num_coordinates_, num_coordinates_);
   centrifugal_sparse_ = centrifugal_stiffness_.sparseView(0.0, 0.0);
+  if (parameters_.damping_ratio > 0.0) {
+    // (D87): μ = 2ζ/ω₁₀ with ω₁₀ this discretization's first clamped, non-rotating frequency,
+    // so that its first mode has the damping ratio ζ exactly.
+    const double lowest = lowest_real_eigenvalue(stiffness_sparse_, beam_mass_);
+    if (!(lowest > 0.0)) throw std::logic_error("HubBeamSystem: K is not positive definite");
+    damping_factor_ = 2.0 * parameters_.damping_ratio / std::sqrt(lowest);
+  }
 }
 
 // The air loads on the grid from the section speeds in workspace.grid_tangential/_vertical,
@@ -214,6 +229,11 @@ void HubBeamSystem::generalized_forces(const Eigen::Ref<const Eigen::VectorXd>& 
     coriolis += mass_times_c * velocities[k];
     beam_forces[k] += angular_velocity * angular_velocity * sin2 * mass_times_c -
                       gravity * cos_alpha_ * mass_coupling_[k] - stiffness_forces[k];
+  }
+  if (damping_factor_ > 0.0) {
+    // (D87): structural damping −μ K ċ, internal to the beam.
+    apply_stiffness(velocities, workspace.damping);
+    beam_forces -= damping_factor_ * workspace.damping;
   }
   forces[0] = -total_mass_ * gravity + lift_total + input[input_index::kForce];
   forces[1] = -2.0 * blades_ * sin2 * angular_velocity * coriolis - drag_moment +
@@ -492,6 +512,7 @@ void HubBeamSystem::state_jacobian(const Eigen::Ref<const Eigen::VectorXd>& stat
             .matrix();
     project_from_grid(grid_scratch, db.tail(n));
     if (stiffened_) db[1] += 2.0 * blades * angular_velocity * tension[k];
+    if (damping_factor_ > 0.0) db.tail(n) -= damping_factor_ * stiffness_dense_.col(k);  // (D87)
     store_column(state_index::beam_velocity(k));
   }
 }

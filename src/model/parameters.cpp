@@ -43,6 +43,11 @@ void Parameters::validate() const {
   require_positive(hub_inertia, "hub.inertia", "kg·m^2");
   require_non_negative(gravity, "environment.gravity", "m/s^2");
   require_non_negative(air_density, "environment.air_density", "kg/m^3");
+  if (sections) sections->validate();
+  if (!std::isfinite(damping_ratio) || damping_ratio < 0.0 || damping_ratio >= 1.0) {
+    throw InputError("blade.damping_ratio = " + format_number(damping_ratio) +
+                     ": must lie in [0, 1) (the first mode's fraction of critical damping) [-]");
+  }
 }
 
 }  // namespace rotorbeam

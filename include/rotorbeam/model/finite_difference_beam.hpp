@@ -6,7 +6,9 @@
 //   j = 2:    7v_2 − 4v_3 + v_4
 //   j = N−1:  v_{N−3} − 4v_{N−2} + 5v_{N−1} − 2v_N
 //   j = N:    2v_{N−2} − 4v_{N−1} + 2v_N          (all over Δx⁴), error O(Δx²).
-// Equation (D11) is collocated at nodes 2..N and weighted by m_j = ρA w_j Δx.
+// Equation (D11) is collocated at nodes 2..N and weighted by m_j = ρA w_j Δx. With a table of
+// properties (Parameters::sections) m_j = m(x_j) w_j Δx and the bending term is the conservative
+// δ²(EI δ²v) of (D84)–(D85), which is the stencil above for a constant EI.
 
 #include <array>
 #include <vector>
@@ -67,6 +69,8 @@ class FiniteDifferenceBeam final : public HubBeamSystem {
                      double station) const;
 
   void set_up_load_grid(int tip_points);
+  /// The masses, couplings and bending band of a table of properties (D84)–(D85).
+  void set_up_nonuniform(double radius);
 
   int num_nodes_;
   int tip_load_points_;

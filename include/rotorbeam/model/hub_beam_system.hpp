@@ -52,8 +52,11 @@ class HubBeamSystem : public Dynamics {
   double energy(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
   Eigen::VectorXd natural_frequencies() const override;
   Eigen::VectorXd integral_weights() const override {
-    return beam_mass_ / parameters_.mass_per_length();
+    return integral_weights_.size() > 0 ? integral_weights_
+                                        : Eigen::VectorXd(beam_mass_ / parameters_.mass_per_length());
   }
+  /// μ [s] of the structural damping C = μ K (docs/model.md (D87)); 0 without damping.
+  double damping_factor() const { return damping_factor_; }
   double highest_frequency() const override;
 
   /// The dense, symmetric mass matrix M(q) in q = [h, θ, c] of the N_b-blade rotor (D74) (for
@@ -118,7 +121,8 @@ class HubBeamSystem : public Dynamics {
                                    const Eigen::Ref<const Eigen::VectorXd>& b) const = 0;
 
   /// N(x) = ∫ₓᴸ ρA (r + s) ds [kg·m] of (D56), the tension per θ̇² at station x (also past L,
-  /// where the finite differences' ghost half-cell needs it).
+  /// where the finite differences' ghost half-cell needs it, with the tip's mass per length);
+  /// with a table of properties the exact integral of its mass (D83).
   double tension_function(double x) const;
 
   Parameters parameters_;
@@ -138,6 +142,9 @@ class HubBeamSystem : public Dynamics {
   Eigen::MatrixXd centrifugal_stiffness_;  ///< K_G [kg·m]: −θ̇² K_G c in b_c; zero when off
   Eigen::MatrixXd spin_tension_;           ///< K_J [kg·m]: J(c) gains −cᵀ K_J c; zero when off
   bool stiffened_ = false;                 ///< Parameters::centrifugal_stiffening
+  double damping_factor_ = 0.0;            ///< μ = 2ζ/ω₁₀ [s] (D87), set by finish_setup
+  /// ω_k of integral_weights() [m] when not M_cc/ρA (a table of properties); else empty.
+  Eigen::VectorXd integral_weights_;
   Eigen::SparseMatrix<double> stiffness_sparse_;    ///< K, for the trim solve
   Eigen::SparseMatrix<double> centrifugal_sparse_;  ///< K_G, for the trim solve
 

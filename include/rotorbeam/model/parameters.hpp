@@ -2,7 +2,10 @@
 // Physical parameters of the hub–beam–air system (docs/model.md §1, §5). SI units throughout;
 // angles in radians. Immutable once validated: a discretization copies them.
 
+#include <memory>
 #include <numbers>
+
+#include "rotorbeam/model/section_properties.hpp"
 
 namespace rotorbeam {
 
@@ -31,8 +34,23 @@ struct Parameters {
   // (beam.centrifugal_stiffening); the paper's model (preset "paper") sets it false.
   bool centrifugal_stiffening = true;  ///< the tension θ̇² N(x) that stiffens the spinning beam
 
-  double bending_stiffness() const { return youngs_modulus * area_moment; }  ///< EI [N·m^2]
-  double mass_per_length() const { return density * area; }                  ///< ρA [kg/m]
+  /// The blade's properties along the span (docs/model.md §14, (D81)); null = the uniform beam
+  /// of the keys above (ρA = density · area, EI = E · I), the paper's. With a table, ρ, A, E and
+  /// I are not used.
+  std::shared_ptr<const SectionProperties> sections;
+  /// ζ, stiffness-proportional structural damping C = μ K, μ = 2ζ/ω₁₀ at the first
+  /// non-rotating clamped mode (docs/model.md (D87)); 0 = none, the paper's [-].
+  double damping_ratio = 0.0;
+
+  /// EI [N·m^2]; with a table its span mean ∫EI_f dξ.
+  double bending_stiffness() const {
+    return sections ? sections->flatwise_stiffness_integral(0.0, 1.0)
+                    : youngs_modulus * area_moment;
+  }
+  /// ρA [kg/m]; with a table the mean mass per length ∫m dξ (so that m_b = ρA L).
+  double mass_per_length() const {
+    return sections ? sections->mass_integral(0.0, 1.0) : density * area;
+  }
   double beam_mass() const { return mass_per_length() * length; }            ///< m_b [kg]
   /// m_H + m_b, the hub and one blade [kg]; with N_b blades the rotor's is Dynamics::total_mass().
   double total_mass() const { return hub_mass + beam_mass(); }
