@@ -5,6 +5,8 @@
 //   rk4_step        one RungeKutta4 step, open loop at the trim torque
 //   derivative_stiffened  x → ẋ with centrifugal stiffening (§11), to compare with derivative
 //                         in the same run (the bound: at most 25 % more)
+//   derivative_table      x → ẋ, stiffened, for a tapered table of properties with 1 %
+//                         structural damping ((D81)–(D89)), against derivative_stiffened
 // for finite differences (§7), N = 21 … 321 nodes, and assumed modes (§8), n = 1 … 20,
 // on one realistic state: spinning at 80 rad/s, deflected, vibrating, climbing,
 // α = 5°, air on. scripts/bench.sh runs this and prints the table of docs/performance.md.
@@ -24,6 +26,7 @@
 #include "rotorbeam/model/finite_difference_beam.hpp"
 #include "rotorbeam/model/hub_beam_system.hpp"
 #include "rotorbeam/model/parameters.hpp"
+#include "rotorbeam/model/section_properties.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
 #include "rotorbeam/simulation/simulation.hpp"
 
@@ -43,10 +46,31 @@ rotorbeam::Parameters benchmark_parameters() {
   return parameters;
 }
 
+/// The strip tapered to half its mass and 40 % of its stiffness at the tip, 11 stations
+/// (examples/blades/tapered_strip.csv).
+std::shared_ptr<const rotorbeam::SectionProperties> tapered_table(const rotorbeam::Parameters& p) {
+  auto table = std::make_shared<rotorbeam::SectionProperties>();
+  for (int i = 0; i <= 10; ++i) {
+    const double xi = 0.1 * i;
+    table->span_fraction.push_back(xi);
+    table->mass_per_length.push_back(p.mass_per_length() * (1.0 - 0.5 * xi));
+    table->flatwise_stiffness.push_back(p.bending_stiffness() * (1.0 - 0.6 * xi));
+    table->edgewise_stiffness.push_back(100.0 * p.bending_stiffness() * (1.0 - 0.6 * xi));
+    table->chord.push_back(p.chord);
+    table->twist.push_back(0.0);
+  }
+  table->span_fraction.back() = 1.0;
+  return table;
+}
+
 std::unique_ptr<HubBeamSystem> make_system(rotorbeam::DiscretizationMethod method, int size,
-                                           bool stiffening = false) {
+                                           bool stiffening = false, bool table = false) {
   rotorbeam::Parameters parameters = benchmark_parameters();
   parameters.centrifugal_stiffening = stiffening;
+  if (table) {
+    parameters.sections = tapered_table(parameters);
+    parameters.damping_ratio = 0.01;
+  }
   rotorbeam::DiscretizationOptions options;
   options.aerodynamics = rotorbeam::AerodynamicsKind::flat_plate;  // the paper's (D15)
   options.method = method;
@@ -105,8 +129,8 @@ void set_size_counters(benchmark::State& state, const Dynamics& dynamics) {
 }
 
 void derivative_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method, int size,
-                          bool stiffening) {
-  const std::unique_ptr<HubBeamSystem> system = make_system(method, size, stiffening);
+                          bool stiffening, bool table = false) {
+  const std::unique_ptr<HubBeamSystem> system = make_system(method, size, stiffening, table);
   const Dynamics& dynamics = *system;
   const Eigen::VectorXd x = benchmark_state(dynamics);
   const Eigen::VectorXd u = trim_input(dynamics);
@@ -129,6 +153,11 @@ void unstiffened_derivative_benchmark(benchmark::State& state,
 void stiffened_derivative_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method,
                                     int size) {
   derivative_benchmark(state, method, size, true);
+}
+
+void table_derivative_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method,
+                                int size) {
+  derivative_benchmark(state, method, size, true, true);
 }
 
 void state_jacobian_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method,
@@ -228,6 +257,10 @@ int main(int argc, char** argv) {
     register_family("state_jacobian", state_jacobian_benchmark, method, sizes);
     register_family("input_matrix", input_matrix_benchmark, method, sizes);
   }
+  register_family("derivative_table", table_derivative_benchmark,
+                  rotorbeam::DiscretizationMethod::finite_difference, {21, 81});
+  register_family("derivative_table", table_derivative_benchmark,
+                  rotorbeam::DiscretizationMethod::assumed_modes, {2, 10});
   register_family("rk4_step", rk4_step_benchmark,
                   rotorbeam::DiscretizationMethod::finite_difference, {21});
   register_family("rk4_step", rk4_step_benchmark, rotorbeam::DiscretizationMethod::assumed_modes,

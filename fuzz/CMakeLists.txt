@@ -19,8 +19,10 @@ foreach(module rotorbeam_aero rotorbeam_model rotorbeam_control rotorbeam_simula
   get_target_property(module_sources ${module} SOURCES)
   list(APPEND rotorbeam_model_sources ${module_sources})
 endforeach()
-# The configuration reads a table polar's file (aerodynamics.polar_file) through io/.
-list(APPEND rotorbeam_model_sources ${PROJECT_SOURCE_DIR}/src/io/polar_csv.cpp)
+# The configuration reads a table polar's file (aerodynamics.polar_file) and a blade table
+# (blade.properties) through io/.
+list(APPEND rotorbeam_model_sources ${PROJECT_SOURCE_DIR}/src/io/polar_csv.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/section_properties_csv.cpp)
 add_library(rotorbeam_fuzz_model STATIC ${rotorbeam_model_sources})
 target_include_directories(rotorbeam_fuzz_model PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -48,6 +50,17 @@ target_compile_options(polar_csv_fuzzer PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
 target_link_options(polar_csv_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
 # polar.cpp's messages format numbers with {fmt} (src/common/format.hpp).
 target_link_libraries(polar_csv_fuzzer PRIVATE fmt::fmt)
+
+# The blade property table's fuzzer (section_properties_csv_fuzzer.cpp): the CSV reader and
+# SectionProperties, instrumented.
+add_executable(section_properties_csv_fuzzer section_properties_csv_fuzzer.cpp
+  ${PROJECT_SOURCE_DIR}/src/model/section_properties.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/section_properties_csv.cpp)
+target_include_directories(section_properties_csv_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(section_properties_csv_fuzzer PRIVATE ${ROTORBEAM_FUZZ_FLAGS})
+target_link_options(section_properties_csv_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(section_properties_csv_fuzzer PRIVATE fmt::fmt)
 
 # The sweep specification's fuzzer (sweep_spec_fuzzer.cpp): the spec parser and the expansion
 # of small sweeps, on the same instrumented configuration sources.

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes each parser of user input with libFuzzer, AddressSanitizer and
 # UndefinedBehaviorSanitizer for [seconds] each (default 60): the configuration parser and
-# validator (fuzz/config_fuzzer.cpp), the polar CSV reader (fuzz/polar_csv_fuzzer.cpp) and the
-# sweep specification parser with the expansion of small sweeps (fuzz/sweep_spec_fuzzer.cpp).
+# validator (fuzz/config_fuzzer.cpp), the polar CSV reader (fuzz/polar_csv_fuzzer.cpp), the
+# sweep specification parser with the expansion of small sweeps (fuzz/sweep_spec_fuzzer.cpp) and
+# the blade property table's reader (fuzz/section_properties_csv_fuzzer.cpp).
 # Usage: scripts/fuzz.sh [seconds]      BUILD_DIR (default build-fuzz), FUZZ_JOBS (default 1)
 # A finding (a crash, an exception other than rotorbeam::InputError, a sanitizer report, a
 # hang, a leak) stops the run with a non-zero status and leaves the input in
@@ -21,7 +22,8 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DROTORBEAM_FUZZ=ON -DROTORBEAM_BUILD_TESTS=OFF -DROTORBEAM_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build "$build_dir" --target config_fuzzer polar_csv_fuzzer sweep_spec_fuzzer -j"$(nproc)"
+cmake --build "$build_dir" --target config_fuzzer polar_csv_fuzzer sweep_spec_fuzzer \
+  section_properties_csv_fuzzer -j"$(nproc)"
 
 # The seed corpora (fuzz/corpus*/) stay as committed; what the fuzzer learns goes to a working
 # corpus in the build folder, kept between runs.
@@ -44,3 +46,5 @@ fuzz() {  # fuzz TARGET DICTIONARY SEED_CORPUS
 fuzz config_fuzzer "$root/fuzz/config.dict" "$root/fuzz/corpus"
 fuzz polar_csv_fuzzer "$root/fuzz/polar_csv.dict" "$root/fuzz/corpus_polar"
 fuzz sweep_spec_fuzzer "$root/fuzz/sweep_spec.dict" "$root/fuzz/corpus_sweep"
+fuzz section_properties_csv_fuzzer "$root/fuzz/section_properties_csv.dict" \
+  "$root/fuzz/corpus_section"

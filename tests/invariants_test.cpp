@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "rotorbeam/model/discretization.hpp"
 #include "rotorbeam/simulation/rk4.hpp"
@@ -88,6 +89,40 @@ TEST(Invariants, AssumedModesConserveMomentaAndEnergy) {
       EXPECT_LT(drift.vertical_momentum, 1e-9) << modes << " modes, stiffening " << stiffening;
       EXPECT_LT(drift.energy, 1e-9) << modes << " modes, stiffening " << stiffening;
     }
+  }
+}
+
+// Structural damping (docs/model.md (D87)) is internal to the beam: with a tapered table of
+// properties and 5 % damping, p_θ and p_h still hold, while the energy falls.
+TEST(Invariants, HoldWithStructuralDampingOnATaperedBlade) {
+  for (bool fd : {true, false}) {
+    Parameters p = testing::without_air(testing::paper_parameters());
+    p.centrifugal_stiffening = !fd;  // FD: the unstiffened model's step (see above)
+    auto table = std::make_shared<SectionProperties>();
+    table->span_fraction = {0.0, 0.4, 1.0};
+    for (double xi : table->span_fraction) {
+      table->mass_per_length.push_back(p.mass_per_length() * (1.0 - 0.5 * xi));
+      table->flatwise_stiffness.push_back(p.bending_stiffness() * (1.0 - 0.6 * xi));
+      table->edgewise_stiffness.push_back(p.bending_stiffness());
+      table->chord.push_back(p.chord);
+      table->twist.push_back(0.0);
+    }
+    p.sections = table;
+    p.damping_ratio = 0.05;
+    std::unique_ptr<HubBeamSystem> beam;
+    if (fd) {
+      beam = std::make_unique<FiniteDifferenceBeam>(p, testing::flat_plate(p), 21);
+    } else {
+      beam = std::make_unique<AssumedModesBeam>(p, testing::flat_plate(p), 3);
+    }
+    const double step = std::min(1e-4, 0.5 * testing::rk4_max_stable_step(*beam));
+    const Drift drift = drift_over_one_second(*beam, step);
+    std::printf("%s, damping 5 %%: drift of p_theta %.2e, of p_h %.2e, energy change %.2e\n",
+                fd ? "FD N = 21" : "AM n = 3", drift.angular_momentum, drift.vertical_momentum,
+                drift.energy);
+    EXPECT_LT(drift.angular_momentum, 1e-9);
+    EXPECT_LT(drift.vertical_momentum, 1e-9);
+    EXPECT_GT(drift.energy, 1e-6);  // the damping does remove energy
   }
 }
 

@@ -229,6 +229,8 @@ struct Case {
   bool stiffening = false;  ///< centrifugal stiffening (docs/model.md §11)
   /// Blade elements with this inflow (docs/model.md §13); unset: the paper's flat plate.
   std::optional<InflowKind> inflow = std::nullopt;
+  /// A tapered table of properties with 2 % structural damping (docs/model.md (D81)–(D89)).
+  bool table = false;
 };
 
 void PrintTo(const Case& c, std::ostream* out) {
@@ -239,12 +241,21 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   return (info.param.method == DiscretizationMethod::finite_difference ? "FiniteDifferenceN"
                                                                        : "AssumedModesN") +
          std::to_string(info.param.size) + (info.param.stiffening ? "Stiffened" : "") +
-         (info.param.inflow ? std::string("BladeElement") + to_string(*info.param.inflow) : "");
+         (info.param.inflow ? std::string("BladeElement") + to_string(*info.param.inflow) : "") +
+         (info.param.table ? "TaperedDamped" : "");
 }
 
 std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
   Parameters parameters = testing::paper_parameters();  // α = 5°, air on (paper Table 1)
   parameters.centrifugal_stiffening = c.stiffening;
+  if (c.table) {
+    auto table = std::make_shared<SectionProperties>(SectionProperties::uniform(
+        parameters.mass_per_length(), parameters.bending_stiffness(), parameters.chord));
+    table->mass_per_length.back() *= 0.5;
+    table->flatwise_stiffness.back() *= 0.4;
+    parameters.sections = table;
+    parameters.damping_ratio = 0.02;
+  }
   DiscretizationOptions options = testing::paper_discretization();
   options.method = c.method;
   if (c.method == DiscretizationMethod::finite_difference) {
@@ -439,7 +450,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::uniform},
                       Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::bem},
                       Case{DiscretizationMethod::assumed_modes, 1, false, InflowKind::uniform},
-                      Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem}),
+                      Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem},
+                      Case{DiscretizationMethod::finite_difference, 21, true, std::nullopt, true},
+                      Case{DiscretizationMethod::assumed_modes, 2, true, std::nullopt, true}),
     case_name);
 
 // --- Positive controls: the checks above would see an allocation if there were one. ------

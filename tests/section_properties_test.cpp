@@ -1,4 +1,4 @@
-// Blade properties along the span (docs/model.md §14, (D81)–(D87)): the table's evaluation and
+// Blade properties along the span (docs/model.md (D81)–(D87)): the table's evaluation and
 // exact integrals, a uniform table against the uniform keys, a tapered beam against an
 // independent Rayleigh–Ritz solution with the convergence order of each discretization, and the
 // stiffness-proportional damping: its rate of energy loss, its first-mode damping ratio, the

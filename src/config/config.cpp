@@ -21,6 +21,7 @@
 #include "config/spec_toml.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/polar_csv.hpp"
+#include "rotorbeam/io/section_properties_csv.hpp"
 #include "rotorbeam/model/assumed_modes_beam.hpp"
 #include "rotorbeam/model/finite_difference_beam.hpp"
 
@@ -336,13 +337,74 @@ std::shared_ptr<const Polar> make_configured_polar(const PolarOptions& options) 
   throw std::logic_error("make_configured_polar: not a PolarKind");
 }
 
+// [blade] properties (docs/configuration.md): the table replaces the uniform beam's density,
+// area, area moment, Young's modulus and chord and the rotor's twist, so those keys must keep
+// their defaults (as `rotorbeam init` writes them). The air loads take one chord and a linear
+// twist today: a table with a chord that varies along the span, a twist that is not linear from
+// 0 at the root, or polars per station is refused rather than approximated.
+void configure_blade_table(RunConfig& config) {
+  if (config.blade_properties.empty()) return;
+  const std::string key = "blade.properties = \"" + printable(config.blade_properties, 200) + "\"";
+  const Parameters defaults;
+  const std::pair<const char*, bool> replaced[] = {
+      {"beam.density", config.parameters.density != defaults.density},
+      {"beam.area", config.parameters.area != defaults.area},
+      {"beam.area_moment", config.parameters.area_moment != defaults.area_moment},
+      {"beam.youngs_modulus", config.parameters.youngs_modulus != defaults.youngs_modulus},
+      {"beam.chord", config.parameters.chord != defaults.chord},
+      {"rotor.twist_deg", config.discretization.blade_element.twist != 0.0}};
+  for (const auto& [name, given] : replaced) {
+    if (given) {
+      throw InputError(key + ": the table gives the blade's mass, stiffness, chord and twist; " +
+                       name + " must not be set as well (remove it, or blade.properties)");
+    }
+  }
+  std::filesystem::path path(config.blade_properties);
+  if (path.is_relative() && !config.polar.base.empty()) path = config.polar.base / path;
+  SectionProperties table = read_section_properties_csv(path);
+  const std::string name = path.string();
+  for (std::size_t i = 1; i < table.size(); ++i) {
+    if (table.chord[i] != table.chord[0]) {
+      throw InputError(name + ": the chord varies along the span (station " +
+                       std::to_string(i + 1) + ": " + format_number(table.chord[i]) + " m, root " +
+                       format_number(table.chord[0]) +
+                       " m); the air loads take one chord for now: give a constant chord");
+    }
+  }
+  const double tip_twist = table.twist.back();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const double linear = tip_twist * table.span_fraction[i];
+    if (std::abs(table.twist[i] - linear) > 1e-12 * (1.0 + std::abs(tip_twist))) {
+      throw InputError(name + ": twist_deg at station " + std::to_string(i + 1) +
+                       " is not on the line from 0 at the root to the tip's " +
+                       format_number(tip_twist / kDegree) +
+                       " deg; the air loads take a linear twist for now (rotor.twist_deg)");
+    }
+  }
+  if (!table.polar_file.empty()) {
+    throw InputError(name +
+                     ": the polar_file column (a polar per station) is not used by the air "
+                     "loads yet; remove it and give aerodynamics.polar_file");
+  }
+  config.parameters.chord = table.chord[0];
+  config.discretization.blade_element.twist = tip_twist;
+  config.parameters.sections = std::make_shared<const SectionProperties>(std::move(table));
+}
+
 void validate(Draft& draft) {
   RunConfig& config = draft.config;
+  configure_blade_table(config);
   config.parameters.validate();
   validate_derived(config.parameters);
   parse_choices(draft, {"aerodynamics.model", "aerodynamics.inflow", "aerodynamics.polar",
                         "discretization.method"});
   config.discretization.validate();
+  if (config.parameters.sections && config.discretization.blade_element.twist != 0.0 &&
+      config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    throw InputError("blade.properties = \"" + printable(config.blade_properties, 200) +
+                     "\": its twist needs aerodynamics.model = \"blade-element\" (the flat plate "
+                     "has one pitch, α)");
+  }
   if (config.discretization.aerodynamics == AerodynamicsKind::blade_element) {
     config.discretization.polar = make_configured_polar(config.polar);
     // The blade element's own checks (blades, twist, air with inflow), now rather than later.

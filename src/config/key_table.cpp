@@ -190,6 +190,21 @@ const std::vector<KeyEntry>& key_table() {
         boolean({"beam.centrifugal_stiffening", "", "true",
                  "the tension θ̇² N(x) that stiffens the spinning beam; false = the paper's"},
                 ROTORBEAM_OPTION(parameters.centrifugal_stiffening)));
+    // [blade]
+    t.push_back({{"blade.properties", "", "\"\"",
+                  "CSV of the properties along the span (span_fraction, mass_per_length, "
+                  "flatwise_stiffness, edgewise_stiffness, chord, twist_deg), relative to the "
+                  "configuration file; replaces beam.density, area, area_moment, youngs_modulus, "
+                  "chord and rotor.twist_deg (\"\" = the uniform [beam])"},
+                 [](const toml::node& node, const std::string& key, Draft& draft) {
+                   draft.config.blade_properties = read_string(node, key);
+                 },
+                 [](const RunConfig& c) { return nlohmann::json(c.blade_properties); },
+                 {}});
+    t.push_back(number({"blade.damping_ratio", "", "0.0",
+                        "structural damping ratio ζ of the first non-rotating mode, "
+                        "stiffness-proportional (0 = none, the paper's)"},
+                       ROTORBEAM_OPTION(parameters.damping_ratio)));
     // [hub]
     t.push_back(number({"hub.radius", "m", "0.1", "radius r at which the beam is clamped"},
                        ROTORBEAM_OPTION(parameters.hub_radius)));

@@ -23,6 +23,8 @@ SectionProperties SectionProperties::uniform(double mass_per_length, double bend
 
 namespace {
 
+constexpr double kSmallest = 1e-30, kLargest = 1e30;
+
 void require_column(const std::vector<double>& column, std::size_t size, const char* name,
                     bool positive) {
   if (column.size() != size) {
@@ -36,6 +38,12 @@ void require_column(const std::vector<double>& column, std::size_t size, const c
       throw InputError(std::string("blade properties: station ") + std::to_string(i + 1) + ", " +
                        name + " = " + format_number(value) +
                        (positive ? ": must be a positive number" : ": must be a finite number"));
+    }
+    // SI values of a blade lie far inside this; outside it products overflow or underflow.
+    if (positive && (value < kSmallest || value > kLargest)) {
+      throw InputError(std::string("blade properties: station ") + std::to_string(i + 1) + ", " +
+                       name + " = " + format_number(value) +
+                       ": outside [1e-30, 1e30]; check the units (SI)");
     }
   }
 }
@@ -90,7 +98,7 @@ double SectionProperties::interpolate(const std::vector<double>& column, double 
   const auto i = static_cast<std::size_t>(upper - span_fraction.begin());  // 1 ≤ i < n
   const double x0 = span_fraction[i - 1], x1 = span_fraction[i];
   const double f = (xi - x0) / (x1 - x0);
-  return column[i - 1] + f * (column[i] - column[i - 1]);
+  return (1.0 - f) * column[i - 1] + f * column[i];  // positive where both ends are
 }
 
 double SectionProperties::mass_at(double xi) const { return interpolate(mass_per_length, xi); }

@@ -39,6 +39,10 @@ struct RunConfig {
   Parameters parameters;
   DiscretizationOptions discretization;
   PolarOptions polar;  ///< the blade element's polar (aerodynamics.polar …)
+  /// [blade] properties: the CSV of the blade's properties along the span as given (relative
+  /// to the configuration file); "" = the uniform [beam] keys. Validation reads it into
+  /// parameters.sections (docs/configuration.md, [blade]).
+  std::string blade_properties;
   InitialConditions initial;
   ControlOptions control;
   TimeOptions time;

@@ -34,7 +34,7 @@ struct Parameters {
   // (beam.centrifugal_stiffening); the paper's model (preset "paper") sets it false.
   bool centrifugal_stiffening = true;  ///< the tension θ̇² N(x) that stiffens the spinning beam
 
-  /// The blade's properties along the span (docs/model.md §14, (D81)); null = the uniform beam
+  /// The blade's properties along the span (docs/model.md (D81)); null = the uniform beam
   /// of the keys above (ρA = density · area, EI = E · I), the paper's. With a table, ρ, A, E and
   /// I are not used.
   std::shared_ptr<const SectionProperties> sections;

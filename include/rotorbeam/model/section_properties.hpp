@@ -1,5 +1,5 @@
 #pragma once
-// Blade properties along the span (docs/model.md §14, (D81)): a table of stations, each a span
+// Blade properties along the span (docs/model.md (D81)): a table of stations, each a span
 // fraction ξ = x/L from the root (0) to the tip (1), with the section's mass per length, its
 // flatwise and edgewise bending stiffness, chord and twists, linear in ξ between the stations.
 // The flatwise beam of §1 bends with EI_f alone; the edgewise stiffness and the structural twist
