@@ -60,6 +60,10 @@ nlohmann::json at_key(const nlohmann::json& j, const std::string& key) {
 const std::map<std::string, std::pair<std::string, nlohmann::json>>& valid_values() {
   static const std::map<std::string, std::pair<std::string, nlohmann::json>> values = {
       {"aerodynamics.drag0", {"0.02", 0.02}},
+      {"blade.damping_ratio", {"0.02", 0.02}},
+      {"blade.properties",
+       {std::string(ROTORBEAM_SOURCE_DIR) + "/tests/data/uniform_blade.csv",
+        std::string(ROTORBEAM_SOURCE_DIR) + "/tests/data/uniform_blade.csv"}},
       {"aerodynamics.drag1", {"0.1", 0.1}},
       {"aerodynamics.drag2", {"2", 2.0}},
       {"aerodynamics.inflow", {"uniform", "uniform"}},

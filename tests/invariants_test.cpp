@@ -93,7 +93,8 @@ TEST(Invariants, AssumedModesConserveMomentaAndEnergy) {
 }
 
 // Structural damping (docs/model.md (D87)) is internal to the beam: with a tapered table of
-// properties and 5 % damping, p_θ and p_h still hold, while the energy falls.
+// properties and damping, p_θ and p_h still hold, while the energy falls. (FD N = 11: the
+// damping's fast real eigenvalues −μω_k² set RK4's step (D87a), 1 % keeps the test short.)
 TEST(Invariants, HoldWithStructuralDampingOnATaperedBlade) {
   for (bool fd : {true, false}) {
     Parameters p = testing::without_air(testing::paper_parameters());
@@ -108,17 +109,17 @@ TEST(Invariants, HoldWithStructuralDampingOnATaperedBlade) {
       table->twist.push_back(0.0);
     }
     p.sections = table;
-    p.damping_ratio = 0.05;
+    p.damping_ratio = fd ? 0.01 : 0.05;
     std::unique_ptr<HubBeamSystem> beam;
     if (fd) {
-      beam = std::make_unique<FiniteDifferenceBeam>(p, testing::flat_plate(p), 21);
+      beam = std::make_unique<FiniteDifferenceBeam>(p, testing::flat_plate(p), 11);
     } else {
       beam = std::make_unique<AssumedModesBeam>(p, testing::flat_plate(p), 3);
     }
     const double step = std::min(1e-4, 0.5 * testing::rk4_max_stable_step(*beam));
     const Drift drift = drift_over_one_second(*beam, step);
-    std::printf("%s, damping 5 %%: drift of p_theta %.2e, of p_h %.2e, energy change %.2e\n",
-                fd ? "FD N = 21" : "AM n = 3", drift.angular_momentum, drift.vertical_momentum,
+    std::printf("%s, damping %.2f: drift of p_theta %.2e, of p_h %.2e, energy change %.2e\n",
+                fd ? "FD N = 11" : "AM n = 3", p.damping_ratio, drift.angular_momentum, drift.vertical_momentum,
                 drift.energy);
     EXPECT_LT(drift.angular_momentum, 1e-9);
     EXPECT_LT(drift.vertical_momentum, 1e-9);

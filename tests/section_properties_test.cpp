@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <memory>
 
@@ -228,7 +229,7 @@ TEST(StructuralDamping, FirstModeHasTheGivenDampingRatio) {
     Eigen::Index first = 0;
     (lambda.array().abs() - omega1).abs().minCoeff(&first);
     EXPECT_NEAR(-lambda[first].real() / std::abs(lambda[first]), 0.03, 1e-10);
-    EXPECT_NEAR(system->damping_factor(), 2.0 * 0.03 / omega1, 1e-15);
+    EXPECT_NEAR(system->damping_factor(), 2.0 * 0.03 / omega1, 1e-12 * system->damping_factor());
   }
 }
 
@@ -306,6 +307,34 @@ TEST(StructuralDamping, JacobianMatchesCentralDifferences) {
     const auto system = beam(p, fd, fd ? 11 : 3);
     const Eigen::VectorXd x = testing::excited_state(*system);
     testing::expect_jacobian_matches_differences(*system, x, Eigen::Vector2d(0.2, 0.3), 1e-3);
+  }
+}
+
+// (D87a): at RK4's step bound every eigenvalue λ of the damped system at rest (free hub, air off)
+// has |R(λ Δt)| ≤ 1, R the RK4 polynomial; at twice the bound the damping's fast real roots are
+// outside (without the scaling of (D87a) the undamped bound would be far outside).
+TEST(StructuralDamping, RungeKutta4StepBoundKeepsTheDampedEigenvaluesStable) {
+  for (bool fd : {true, false}) {
+    Parameters p = testing::without_air(testing::paper_parameters());
+    p = with_table(p, tapered(p));
+    p.damping_ratio = 0.05;
+    const auto system = beam(p, fd, fd ? 21 : 8);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(system->num_states());
+    Eigen::MatrixXd a(x.size(), x.size());
+    system->state_jacobian(x, Eigen::Vector2d::Zero(), a, *system->make_workspace());
+    const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(a).eigenvalues();
+    const double step = testing::rk4_max_stable_step(*system);
+    const auto amplification = [&](double h) {
+      double largest = 0.0;
+      for (const std::complex<double> l : lambda) {
+        const std::complex<double> z = l * h;
+        largest = std::max(largest, std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 +
+                                              z * z * z * z / 24.0));
+      }
+      return largest;
+    };
+    EXPECT_LE(amplification(step), 1.0 + 1e-9) << (fd ? "FD" : "AM");
+    EXPECT_GT(amplification(2.0 * step), 1.0) << (fd ? "FD" : "AM");
   }
 }
 

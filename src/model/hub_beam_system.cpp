@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -639,6 +640,24 @@ double HubBeamSystem::highest_frequency() const {
     const Eigen::VectorXcd eigenvalues = general_eigenvalues(dynamic);
     highest_frequency_ =
         std::sqrt(eigenvalues.size() > 0 ? eigenvalues.cwiseAbs().maxCoeff() : 0.0);
+    if (damping_factor_ > 0.0) {
+      // (D87a): C = μK is proportional, so each mode ω_k has λ² + μω_k² λ + ω_k² = 0; an
+      // overdamped mode's fast root −(μω_k² + √(μ²ω_k⁴ − 4ω_k²))/2 lies on the negative real
+      // axis, where RK4 is stable only to 2.785, and the left half-plane's smallest radius of
+      // its region is 2.6156 (at 123°). The largest |λ| is scaled by 2√2/2.6156 so that the
+      // imaginary-axis bound (D44) keeps every damped eigenvalue inside the region.
+      constexpr double kRegionScale = 2.0 * std::numbers::sqrt2 / 2.6155;
+      double largest = 0.0;
+      for (Eigen::Index k = 0; k < eigenvalues.size(); ++k) {
+        const double omega2 = std::max(0.0, eigenvalues[k].real());
+        const double linear = damping_factor_ * omega2;  // μω² [1/s]
+        const double discriminant = linear * linear - 4.0 * omega2;
+        const double modulus =
+            discriminant >= 0.0 ? 0.5 * (linear + std::sqrt(discriminant)) : std::sqrt(omega2);
+        largest = std::max(largest, modulus);
+      }
+      highest_frequency_ = kRegionScale * std::max(largest, highest_frequency_);
+    }
   });
   return highest_frequency_;
 }
