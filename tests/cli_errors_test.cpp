@@ -164,6 +164,33 @@ TEST_F(CliErrors, NonPositivePhysicalValues) {
   }
 }
 
+// [blade] properties: a bad table stops with exit 2, one line naming the file, line and column,
+// and nothing written; so do the keys the table replaces.
+TEST_F(CliErrors, BadBladePropertyTable) {
+  const std::string header =
+      "span_fraction,mass_per_length,flatwise_stiffness,edgewise_stiffness,chord,twist_deg\n";
+  const fs::path config = write_file("blade.toml", "[blade]\nproperties = \"blade.csv\"\n");
+  expect_bad_setting(run_config(config.string(), {}),
+                     {"blade.csv", "the blade properties file does not exist"}, out());
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {header + "0, 1, 2, 3, 0.1, 0\n", {"blade.csv:2:", "1 stations"}},
+      {header + "0, 1, 2, 3, 0.1, 0\n0.5, 1, 2, 3, 0.1, 0\n",
+       {"blade.csv:3:", "column 1 (span_fraction)", "the last station must be 1"}},
+      {header + "0, 1, 2, 3, 0.1, 0\n1, 1, 0, 3, 0.1, 0\n",
+       {"blade.csv:3:", "column 3 (flatwise_stiffness)", "must be positive"}},
+      {header + "0, 1, 2, 3, 0.1, 0\n1, nan, 2, 3, 0.1, 0\n",
+       {"blade.csv:3:", "column 2 (mass_per_length)", "not a finite number"}},
+      {"span_fraction,mass_per_length\n0,1\n1,1\n", {"blade.csv:1:", "no column"}},
+      {std::string("\x7f" "ELF\0\0", 6), {"blade.csv", "not a text CSV"}}};
+  for (const auto& [table, expected] : cases) {
+    std::ofstream(dir_ / "blade.csv", std::ios::binary) << table;
+    expect_bad_setting(run_config(config.string(), {}), expected, out());
+  }
+  std::ofstream(dir_ / "blade.csv") << header << "0, 1, 2, 3, 0.1, 0\n1, 1, 2, 3, 0.1, 0\n";
+  expect_bad_setting(run_config(config.string(), {"beam.density=8000"}),
+                     {"beam.density must not be set as well"}, out());
+}
+
 TEST_F(CliErrors, NodesAndModesOutOfRange) {
   expect_bad_setting(run_example({"discretization.nodes=4"}),
                      {"discretization.nodes = 4", "at least 5"}, out());

@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <vector>
 
 #include "model/beam_eigenvalues.hpp"
+#include "model/structural_damping.hpp"
 #include "rotorbeam/errors.hpp"
 
 namespace rotorbeam {
@@ -160,12 +160,11 @@ void HubBeamSystem::finish_setup() {
   if (spin_tension_.size() == 0)
     spin_tension_ = Eigen::MatrixXd::Zero(num_coordinates_, num_coordinates_);
   centrifugal_sparse_ = centrifugal_stiffness_.sparseView(0.0, 0.0);
+  // (D87): μ = 2ζ/ω₁₀ with this discretization's own first clamped frequency, so that its
+  // first mode has the damping ratio ζ exactly.
   if (parameters_.damping_ratio > 0.0) {
-    // (D87): μ = 2ζ/ω₁₀ with ω₁₀ this discretization's first clamped, non-rotating frequency,
-    // so that its first mode has the damping ratio ζ exactly.
-    const double lowest = lowest_real_eigenvalue(stiffness_sparse_, beam_mass_);
-    if (!(lowest > 0.0)) throw std::logic_error("HubBeamSystem: K is not positive definite");
-    damping_factor_ = 2.0 * parameters_.damping_ratio / std::sqrt(lowest);
+    damping_factor_ = stiffness_damping_factor(
+        parameters_.damping_ratio, lowest_real_eigenvalue(stiffness_sparse_, beam_mass_));
   }
 }
 
@@ -640,24 +639,9 @@ double HubBeamSystem::highest_frequency() const {
     const Eigen::VectorXcd eigenvalues = general_eigenvalues(dynamic);
     highest_frequency_ =
         std::sqrt(eigenvalues.size() > 0 ? eigenvalues.cwiseAbs().maxCoeff() : 0.0);
-    if (damping_factor_ > 0.0) {
-      // (D87a): C = μK is proportional, so each mode ω_k has λ² + μω_k² λ + ω_k² = 0; an
-      // overdamped mode's fast root −(μω_k² + √(μ²ω_k⁴ − 4ω_k²))/2 lies on the negative real
-      // axis, where RK4 is stable only to 2.785, and the left half-plane's smallest radius of
-      // its region is 2.6156 (at 123°). The largest |λ| is scaled by 2√2/2.6156 so that the
-      // imaginary-axis bound (D44) keeps every damped eigenvalue inside the region.
-      constexpr double kRegionScale = 2.0 * std::numbers::sqrt2 / 2.6155;
-      double largest = 0.0;
-      for (Eigen::Index k = 0; k < eigenvalues.size(); ++k) {
-        const double omega2 = std::max(0.0, eigenvalues[k].real());
-        const double linear = damping_factor_ * omega2;  // μω² [1/s]
-        const double discriminant = linear * linear - 4.0 * omega2;
-        const double modulus =
-            discriminant >= 0.0 ? 0.5 * (linear + std::sqrt(discriminant)) : std::sqrt(omega2);
-        largest = std::max(largest, modulus);
-      }
-      highest_frequency_ = kRegionScale * std::max(largest, highest_frequency_);
-    }
+    // (D87a): the damped system's fast real roots.
+    if (damping_factor_ > 0.0)
+      highest_frequency_ = damped_step_frequency(eigenvalues, damping_factor_);
   });
   return highest_frequency_;
 }

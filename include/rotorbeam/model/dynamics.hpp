@@ -163,6 +163,7 @@ class Dynamics {
   virtual Eigen::VectorXd natural_frequencies() const = 0;
   /// ω_max, the highest angular frequency of the free-hub system at rest [rad/s]: what
   /// bounds an explicit integrator's step (Integrator::max_stable_step, docs/model.md (D44)–(D45)).
+  /// With structural damping, the scaled largest |λ| of (D87a).
   virtual double highest_frequency() const = 0;
 
  protected:
