@@ -6,7 +6,8 @@
 //   derivative_stiffened  x → ẋ with centrifugal stiffening (§11), to compare with derivative
 //                         in the same run (the bound: at most 25 % more)
 //   derivative_table      x → ẋ, stiffened, for a tapered table of properties with 1 %
-//                         structural damping ((D81)–(D89)), against derivative_stiffened
+//                         structural damping ((D81)–(D89)), against derivative_stiffened;
+//                         derivative_table_undamped the same table without damping
 // for finite differences (§7), N = 21 … 321 nodes, and assumed modes (§8), n = 1 … 20,
 // on one realistic state: spinning at 80 rad/s, deflected, vibrating, climbing,
 // α = 5°, air on. scripts/bench.sh runs this and prints the table of docs/performance.md.
@@ -64,12 +65,13 @@ std::shared_ptr<const rotorbeam::SectionProperties> tapered_table(const rotorbea
 }
 
 std::unique_ptr<HubBeamSystem> make_system(rotorbeam::DiscretizationMethod method, int size,
-                                           bool stiffening = false, bool table = false) {
+                                           bool stiffening = false, bool table = false,
+                                           double damping_ratio = 0.01) {
   rotorbeam::Parameters parameters = benchmark_parameters();
   parameters.centrifugal_stiffening = stiffening;
   if (table) {
     parameters.sections = tapered_table(parameters);
-    parameters.damping_ratio = 0.01;
+    parameters.damping_ratio = damping_ratio;
   }
   rotorbeam::DiscretizationOptions options;
   options.aerodynamics = rotorbeam::AerodynamicsKind::flat_plate;  // the paper's (D15)
@@ -129,8 +131,9 @@ void set_size_counters(benchmark::State& state, const Dynamics& dynamics) {
 }
 
 void derivative_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method, int size,
-                          bool stiffening, bool table = false) {
-  const std::unique_ptr<HubBeamSystem> system = make_system(method, size, stiffening, table);
+                          bool stiffening, bool table = false, double damping_ratio = 0.01) {
+  const std::unique_ptr<HubBeamSystem> system =
+      make_system(method, size, stiffening, table, damping_ratio);
   const Dynamics& dynamics = *system;
   const Eigen::VectorXd x = benchmark_state(dynamics);
   const Eigen::VectorXd u = trim_input(dynamics);
@@ -158,6 +161,11 @@ void stiffened_derivative_benchmark(benchmark::State& state, rotorbeam::Discreti
 void table_derivative_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method,
                                 int size) {
   derivative_benchmark(state, method, size, true, true);
+}
+
+void undamped_table_derivative_benchmark(benchmark::State& state,
+                                         rotorbeam::DiscretizationMethod method, int size) {
+  derivative_benchmark(state, method, size, true, true, 0.0);
 }
 
 void state_jacobian_benchmark(benchmark::State& state, rotorbeam::DiscretizationMethod method,
@@ -260,6 +268,10 @@ int main(int argc, char** argv) {
   register_family("derivative_table", table_derivative_benchmark,
                   rotorbeam::DiscretizationMethod::finite_difference, {21, 81});
   register_family("derivative_table", table_derivative_benchmark,
+                  rotorbeam::DiscretizationMethod::assumed_modes, {2, 10});
+  register_family("derivative_table_undamped", undamped_table_derivative_benchmark,
+                  rotorbeam::DiscretizationMethod::finite_difference, {21, 81});
+  register_family("derivative_table_undamped", undamped_table_derivative_benchmark,
                   rotorbeam::DiscretizationMethod::assumed_modes, {2, 10});
   register_family("rk4_step", rk4_step_benchmark,
                   rotorbeam::DiscretizationMethod::finite_difference, {21});

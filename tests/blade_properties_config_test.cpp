@@ -51,8 +51,9 @@ TEST(SectionPropertiesCsv, BadTablesNameTheFileLineAndColumn) {
       {"", "blade.csv: empty"},
       {std::string("a\0b", 3), "not a text CSV"},
       {"x,y,z\n" + row0, "blade.csv:1: column 1: \"x\" is not a blade-table column"},
-      {"span_fraction,mass_per_length\n0,1\n1,1\n", "blade.csv:1: the header has no column "
-                                                    "flatwise_stiffness"},
+      {"span_fraction,mass_per_length\n0,1\n1,1\n",
+       "blade.csv:1: the header has no column "
+       "flatwise_stiffness"},
       {kHeader + row0, "blade.csv:2: 1 stations"},
       {kHeader + std::string("0.1, 1, 2, 3, 0.1, 0\n") + row1,
        "blade.csv:2: column 1 (span_fraction) = 0.1: the first station must be 0"},
@@ -71,16 +72,17 @@ TEST(SectionPropertiesCsv, BadTablesNameTheFileLineAndColumn) {
   };
   for (const auto& [text, expected] : cases) {
     const std::string message = parse_error(text);
-    EXPECT_NE(message.find(expected), std::string::npos)
-        << "text:\n" << text << "\nmessage: " << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << "text:\n"
+                                                         << text << "\nmessage: " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
   try {
     read_section_properties_csv("/nonexistent/blade.csv");
     ADD_FAILURE();
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("/nonexistent/blade.csv: the blade properties file "
-                                             "does not exist"),
+    EXPECT_NE(std::string(error.what())
+                  .find("/nonexistent/blade.csv: the blade properties file "
+                        "does not exist"),
               std::string::npos);
   }
 }
@@ -119,14 +121,13 @@ TEST_F(BladeKeys, ATableReplacesTheUniformBeamsKeys) {
               1e-15);
   EXPECT_DOUBLE_EQ(config.parameters.damping_ratio, 0.02);
   EXPECT_EQ(config.to_json()["blade"]["properties"], "blade.csv");
-  for (const char* key : {"beam.density = 8000", "beam.area = 1e-4", "beam.area_moment = 1e-10",
-                          "beam.youngs_modulus = 7e10", "beam.chord = 0.03",
-                          "rotor.twist_deg = -2"}) {
+  for (const char* key :
+       {"beam.density = 8000", "beam.area = 1e-4", "beam.area_moment = 1e-10",
+        "beam.youngs_modulus = 7e10", "beam.chord = 0.03", "rotor.twist_deg = -2"}) {
     const std::string text = std::string(key);
     const std::string section = text.substr(0, text.find('.'));
-    const std::string message =
-        error_of("[blade]\nproperties = \"blade.csv\"\n[" + section + "]\n" +
-                 text.substr(text.find('.') + 1) + "\n");
+    const std::string message = error_of("[blade]\nproperties = \"blade.csv\"\n[" + section +
+                                         "]\n" + text.substr(text.find('.') + 1) + "\n");
     EXPECT_NE(message.find(text.substr(0, text.find(' ')) + " must not be set as well"),
               std::string::npos)
         << message;
@@ -145,9 +146,10 @@ TEST_F(BladeKeys, RefusesWhatTheAirLoadsCannotTakeYetAndBadFiles) {
                      "\"flat-plate\"\n")
                 .find("needs aerodynamics.model"),
             std::string::npos);
-  EXPECT_NE(error_of("[blade]\nproperties = \"missing.csv\"\n").find("missing.csv: the blade "
-                                                                     "properties file does not "
-                                                                     "exist"),
+  EXPECT_NE(error_of("[blade]\nproperties = \"missing.csv\"\n")
+                .find("missing.csv: the blade "
+                      "properties file does not "
+                      "exist"),
             std::string::npos);
   write("bad.csv", std::string(kHeader) + "0, 2, 30, 300, 0.05, 0\n1, -1, 10, 100, 0.05, 0\n");
   EXPECT_NE(error_of("[blade]\nproperties = \"bad.csv\"\n").find("bad.csv:3: column 2"),

@@ -181,7 +181,10 @@ TEST_F(CliErrors, BadBladePropertyTable) {
       {header + "0, 1, 2, 3, 0.1, 0\n1, nan, 2, 3, 0.1, 0\n",
        {"blade.csv:3:", "column 2 (mass_per_length)", "not a finite number"}},
       {"span_fraction,mass_per_length\n0,1\n1,1\n", {"blade.csv:1:", "no column"}},
-      {std::string("\x7f" "ELF\0\0", 6), {"blade.csv", "not a text CSV"}}};
+      {std::string("\x7f"
+                   "ELF\0\0",
+                   6),
+       {"blade.csv", "not a text CSV"}}};
   for (const auto& [table, expected] : cases) {
     std::ofstream(dir_ / "blade.csv", std::ios::binary) << table;
     expect_bad_setting(run_config(config.string(), {}), expected, out());

@@ -119,8 +119,8 @@ TEST(Invariants, HoldWithStructuralDampingOnATaperedBlade) {
     const double step = std::min(1e-4, 0.5 * testing::rk4_max_stable_step(*beam));
     const Drift drift = drift_over_one_second(*beam, step);
     std::printf("%s, damping %.2f: drift of p_theta %.2e, of p_h %.2e, energy change %.2e\n",
-                fd ? "FD N = 11" : "AM n = 3", p.damping_ratio, drift.angular_momentum, drift.vertical_momentum,
-                drift.energy);
+                fd ? "FD N = 11" : "AM n = 3", p.damping_ratio, drift.angular_momentum,
+                drift.vertical_momentum, drift.energy);
     EXPECT_LT(drift.angular_momentum, 1e-9);
     EXPECT_LT(drift.vertical_momentum, 1e-9);
     EXPECT_GT(drift.energy, 1e-6);  // the damping does remove energy

@@ -54,7 +54,7 @@ TEST(SectionProperties, InterpolatesAndIntegratesExactly) {
   s.validate();
   EXPECT_DOUBLE_EQ(s.mass_at(0.125), 1.5);
   EXPECT_DOUBLE_EQ(s.mass_at(0.625), 2.0);
-  EXPECT_DOUBLE_EQ(s.mass_at(-1.0), 2.0);  // constant past the ends
+  EXPECT_DOUBLE_EQ(s.mass_at(-1.0), 2.0);              // constant past the ends
   EXPECT_DOUBLE_EQ(s.structural_twist_at(0.25), 0.1);  // default: the aerodynamic twist
   // ∫₀¹ m = ½·0.25·(2+1) + ½·0.75·(1+3); ∫₀¹ m ξ by pieces in closed form.
   EXPECT_NEAR(s.mass_integral(0.0, 1.0), 0.375 + 1.5, 1e-15);
@@ -177,21 +177,20 @@ TEST(SectionProperties, TaperedBeamConvergesToTheRitzReference) {
   for (int i = 0; i < 3; ++i) ASSERT_NEAR(coarser[i], reference[i], kReferenceError * reference[i]);
   // A taper raises the first frequency above the uniform beam's (lighter tip).
   EXPECT_GT(reference[0], testing::analytic_cantilever_frequency(testing::paper_parameters(), 1));
-  std::printf("tapered beam, Ritz reference: %.10f %.10f %.10f rad/s\n", reference[0],
-              reference[1], reference[2]);
+  std::printf("tapered beam, Ritz reference: %.10f %.10f %.10f rad/s\n", reference[0], reference[1],
+              reference[2]);
   // Finite differences: second order.
   std::array<Eigen::VectorXd, 3> errors;
   const std::array<int, 3> nodes = {21, 41, 81};
   for (int m = 0; m < 3; ++m) {
-    const Eigen::VectorXd w = FiniteDifferenceBeam(p, testing::flat_plate(p), nodes[m])
-                                  .natural_frequencies()
-                                  .head(3);
+    const Eigen::VectorXd w =
+        FiniteDifferenceBeam(p, testing::flat_plate(p), nodes[m]).natural_frequencies().head(3);
     errors[m] = ((w - reference.head(3)).array() / reference.head(3).array()).matrix();
   }
   for (int i = 0; i < 3; ++i) {
     const double order = testing::observed_order(errors[1][i], errors[2][i]);
-    std::printf("FD mode %d: relative errors %.3e %.3e %.3e (N = 21, 41, 81), order %.3f\n",
-                i + 1, errors[0][i], errors[1][i], errors[2][i], order);
+    std::printf("FD mode %d: relative errors %.3e %.3e %.3e (N = 21, 41, 81), order %.3f\n", i + 1,
+                errors[0][i], errors[1][i], errors[2][i], order);
     EXPECT_NEAR(order, 2.0, 0.1) << "mode " << i + 1;
   }
   // Assumed modes: the Ritz modes of n + 12 cantilever modes (D86).
@@ -277,8 +276,10 @@ TEST(StructuralDamping, DampingOperatorIsTheIntegralOfEIvDotSecondSquared) {
   const QuadratureRule rule = gauss_legendre(20, 0.0, length);
   double exact = 0.0;  // s'' = 4 (L − x)² / L⁴; EI linear: a degree-5 integrand
   for (Eigen::Index q = 0; q < rule.points.size(); ++q) {
-    const double x = rule.points[q], curvature = 4.0 * std::pow(length - x, 2) / std::pow(length, 4);
-    exact += rule.weights[q] * p.sections->flatwise_stiffness_at(x / length) * curvature * curvature;
+    const double x = rule.points[q],
+                 curvature = 4.0 * std::pow(length - x, 2) / std::pow(length, 4);
+    exact +=
+        rule.weights[q] * p.sections->flatwise_stiffness_at(x / length) * curvature * curvature;
   }
   std::array<double, 5> errors{};
   for (int m = 0; m < 5; ++m) {
@@ -288,8 +289,8 @@ TEST(StructuralDamping, DampingOperatorIsTheIntegralOfEIvDotSecondSquared) {
     errors[m] = c.dot(fd.stiffness_matrix() * c) / exact - 1.0;
   }
   const double order = std::log(errors[3] / errors[4]) / std::log(2.0);
-  std::printf("c'Kc against the integral of EI s''^2: %.3e %.3e %.3e %.3e %.3e, order %.2f\n", errors[0],
-              errors[1], errors[2], errors[3], errors[4], order);
+  std::printf("c'Kc against the integral of EI s''^2: %.3e %.3e %.3e %.3e %.3e, order %.2f\n",
+              errors[0], errors[1], errors[2], errors[3], errors[4], order);
   for (int m = 1; m < 5; ++m) EXPECT_LT(std::abs(errors[m]), 0.5 * std::abs(errors[m - 1]));
   EXPECT_GT(order, 0.9);
   EXPECT_LT(std::abs(errors[4]), 2e-4);
@@ -328,8 +329,8 @@ TEST(StructuralDamping, RungeKutta4StepBoundKeepsTheDampedEigenvaluesStable) {
       double largest = 0.0;
       for (const std::complex<double> l : lambda) {
         const std::complex<double> z = l * h;
-        largest = std::max(largest, std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 +
-                                              z * z * z * z / 24.0));
+        largest = std::max(
+            largest, std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0));
       }
       return largest;
     };

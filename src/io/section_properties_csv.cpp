@@ -33,8 +33,8 @@ enum Column : int {
 constexpr std::array<const char*, kColumnCount> kNames = {
     "span_fraction", "mass_per_length", "flatwise_stiffness",   "edgewise_stiffness",
     "chord",         "twist_deg",       "structural_twist_deg", "polar_file"};
-constexpr std::array<const char*, kColumnCount> kUnits = {"-",      "kg/m", "N*m^2", "N*m^2",
-                                                          "m",      "deg",  "deg",   ""};
+constexpr std::array<const char*, kColumnCount> kUnits = {"-", "kg/m", "N*m^2", "N*m^2",
+                                                          "m", "deg",  "deg",   ""};
 constexpr int kRequired = kTwist + 1;  // the first six are required
 
 std::string format_number(double value) {
@@ -96,8 +96,8 @@ class Parser {
     throw InputError(std::string(file_name_) + ":" + std::to_string(line) + ": " + what);
   }
   [[noreturn]] void fail(std::size_t line, int column, const std::string& what) const {
-    fail(line, "column " + std::to_string(position_[column] + 1) + " (" + kNames[column] + ") " +
-                   what);
+    fail(line,
+         "column " + std::to_string(position_[column] + 1) + " (" + kNames[column] + ") " + what);
   }
 
   SectionProperties parse(std::string_view text) {
@@ -184,15 +184,16 @@ class Parser {
       if (positive && !(value[c] > 0.0))
         fail(line, c, "= " + format_number(value[c]) + ": must be positive [" + kUnits[c] + "]");
       if (positive && (value[c] < 1e-30 || value[c] > 1e30))
-        fail(line, c, "= " + format_number(value[c]) + ": outside [1e-30, 1e30] [" + kUnits[c] +
-                          "]; check the units (SI)");
+        fail(line, c,
+             "= " + format_number(value[c]) + ": outside [1e-30, 1e30] [" + kUnits[c] +
+                 "]; check the units (SI)");
       if (!positive && std::abs(value[c]) > 1e6)
         fail(line, c, "= " + format_number(value[c]) + ": implausible (|value| > 1e6)");
     }
     if (!table_.span_fraction.empty() && !(value[kSpan] > table_.span_fraction.back())) {
-      fail(line, kSpan, "= " + format_number(value[kSpan]) + ": must increase from line " +
-                            std::to_string(last_line_) + "'s " +
-                            format_number(table_.span_fraction.back()));
+      fail(line, kSpan,
+           "= " + format_number(value[kSpan]) + ": must increase from line " +
+               std::to_string(last_line_) + "'s " + format_number(table_.span_fraction.back()));
     }
     if (value[kSpan] < 0.0 || value[kSpan] > 1.0)
       fail(line, kSpan, "= " + format_number(value[kSpan]) + ": must lie in [0, 1]");

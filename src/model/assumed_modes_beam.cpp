@@ -35,8 +35,8 @@ AssumedModesBeam::AssumedModesBeam(const Parameters& parameters,
   } else {
     // Constant integrals: panels a sixth of the shortest half-wavelength or finer.
     const double highest_beta_l = modes_.back().beta() * length;
-    fine_rule_ = composite_gauss_legendre(8 + 2 * static_cast<int>(std::ceil(highest_beta_l)),
-                                          16, 0.0, length);
+    fine_rule_ = composite_gauss_legendre(8 + 2 * static_cast<int>(std::ceil(highest_beta_l)), 16,
+                                          0.0, length);
     const Eigen::Index fine_size = fine_rule_.points.size();
     Eigen::MatrixXd fine_values(fine_size, n), fine_curvatures(fine_size, n),
         fine_slopes(fine_size, n);
@@ -103,7 +103,8 @@ void AssumedModesBeam::set_up_nonuniform() {
   std::vector<double> points, weights;
   for (std::size_t s = 0; s + 1 < sections.size(); ++s) {
     const double a = sections.span_fraction[s] * length, b = sections.span_fraction[s + 1] * length;
-    const int panels = std::max(1, static_cast<int>(std::ceil(panels_per_length * (b - a) / length)));
+    const int panels =
+        std::max(1, static_cast<int>(std::ceil(panels_per_length * (b - a) / length)));
     const QuadratureRule rule = composite_gauss_legendre(panels, 16, a, b);
     points.insert(points.end(), rule.points.begin(), rule.points.end());
     weights.insert(weights.end(), rule.weights.begin(), rule.weights.end());
@@ -125,7 +126,8 @@ void AssumedModesBeam::set_up_nonuniform() {
     stiffness[q] = fine_rule_.weights[q] * sections.flatwise_stiffness_at(x / length);
   }
   const Eigen::MatrixXd basis_mass = values.transpose() * mass.asDiagonal() * values;
-  const Eigen::MatrixXd basis_stiffness = curvatures.transpose() * stiffness.asDiagonal() * curvatures;
+  const Eigen::MatrixXd basis_stiffness =
+      curvatures.transpose() * stiffness.asDiagonal() * curvatures;
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis_stiffness,
                                                                          basis_mass);
   if (solver.info() != Eigen::Success)
@@ -160,7 +162,8 @@ void AssumedModesBeam::set_up_nonuniform() {
 
 Eigen::VectorXd AssumedModesBeam::basis_values(double x) const {
   Eigen::VectorXd values(static_cast<Eigen::Index>(basis_.size()));
-  for (std::size_t a = 0; a < basis_.size(); ++a) values[static_cast<Eigen::Index>(a)] = basis_[a].value(x);
+  for (std::size_t a = 0; a < basis_.size(); ++a)
+    values[static_cast<Eigen::Index>(a)] = basis_[a].value(x);
   return values;
 }
 
@@ -237,9 +240,8 @@ Eigen::VectorXd AssumedModesBeam::coordinates_from_shape(
   Eigen::VectorXd moments = Eigen::VectorXd::Zero(num_coordinates_);
   for (Eigen::Index q = 0; q < fine_rule_.points.size(); ++q) {
     const double x = fine_rule_.points[q];
-    const double mass = parameters_.sections
-                            ? parameters_.sections->mass_at(x / parameters_.length)
-                            : parameters_.mass_per_length();
+    const double mass = parameters_.sections ? parameters_.sections->mass_at(x / parameters_.length)
+                                             : parameters_.mass_per_length();
     const double weight = fine_rule_.weights[q] * mass * shape(x);
     for (int i = 0; i < num_coordinates_; ++i) moments[i] += weight * mode_value(i, x);
   }

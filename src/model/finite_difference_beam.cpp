@@ -116,8 +116,8 @@ void FiniteDifferenceBeam::set_up_nonuniform(double radius) {
   const auto moment = [&](int i, std::array<double, 3>& coefficients) {
     const double e = node_stiffness[i];
     coefficients = {e, -2.0 * e, e};
-    if (i == 0) coefficients = {0.0, 0.0, 2.0 * e};  // v_{−1} = v_1 (clamped), v_0 = 0
-    if (i == 1) coefficients[0] = 0.0;               // v_0 = 0
+    if (i == 0) coefficients = {0.0, 0.0, 2.0 * e};           // v_{−1} = v_1 (clamped), v_0 = 0
+    if (i == 1) coefficients[0] = 0.0;                        // v_0 = 0
     if (i >= num_nodes_ - 1) coefficients = {0.0, 0.0, 0.0};  // M at the free tip
   };
   const double scale = 1.0 / std::pow(node_spacing_, 4);

@@ -1,9 +1,9 @@
 #pragma once
 // Assumed-modes beam (docs/model.md (D36)–(D41)): v(x, t) = Σ_i Φ_i(x) η_i(t) with the clamped-free
-// eigenfunctions of mode_shapes.hpp (with a table of properties, the Ritz modes of (D86)). Constant Galerkin integrals (∫ρAΦ_iΦ_k, ∫ρAΦ_i,
-// ∫ρA(r+x)Φ_i, ∫EIΦ_i''Φ_k'') are computed once by fine composite Gauss–Legendre; the
-// aerodynamic integrals by Gauss–Legendre with 16 + 3⌈β_n L⌉ points, which resolves the
-// highest mode.
+// eigenfunctions of mode_shapes.hpp (with a table of properties, the Ritz modes of (D86)). Constant
+// Galerkin integrals (∫ρAΦ_iΦ_k, ∫ρAΦ_i, ∫ρA(r+x)Φ_i, ∫EIΦ_i''Φ_k'') are computed once by fine
+// composite Gauss–Legendre; the aerodynamic integrals by Gauss–Legendre with 16 + 3⌈β_n L⌉ points,
+// which resolves the highest mode.
 
 #include <vector>
 

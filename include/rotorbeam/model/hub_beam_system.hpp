@@ -52,8 +52,9 @@ class HubBeamSystem : public Dynamics {
   double energy(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
   Eigen::VectorXd natural_frequencies() const override;
   Eigen::VectorXd integral_weights() const override {
-    return integral_weights_.size() > 0 ? integral_weights_
-                                        : Eigen::VectorXd(beam_mass_ / parameters_.mass_per_length());
+    return integral_weights_.size() > 0
+               ? integral_weights_
+               : Eigen::VectorXd(beam_mass_ / parameters_.mass_per_length());
   }
   /// μ [s] of the structural damping C = μ K (docs/model.md (D87)); 0 without damping.
   double damping_factor() const { return damping_factor_; }

@@ -51,7 +51,7 @@ struct Parameters {
   double mass_per_length() const {
     return sections ? sections->mass_integral(0.0, 1.0) : density * area;
   }
-  double beam_mass() const { return mass_per_length() * length; }            ///< m_b [kg]
+  double beam_mass() const { return mass_per_length() * length; }  ///< m_b [kg]
   /// m_H + m_b, the hub and one blade [kg]; with N_b blades the rotor's is Dynamics::total_mass().
   double total_mass() const { return hub_mass + beam_mass(); }
 

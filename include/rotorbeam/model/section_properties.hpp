@@ -24,8 +24,7 @@ struct SectionProperties {
   std::vector<std::string> polar_file;
 
   /// A uniform table (two stations) with m = ρA, EI_f = EI_e = EI, the chord c and no twist.
-  static SectionProperties uniform(double mass_per_length, double bending_stiffness,
-                                   double chord);
+  static SectionProperties uniform(double mass_per_length, double bending_stiffness, double chord);
 
   std::size_t size() const { return span_fraction.size(); }
   /// Throws InputError naming the first column and station that is not physical: fewer than 2
