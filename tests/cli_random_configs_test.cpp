@@ -136,6 +136,14 @@ const std::map<std::string, Generator>& generators() {
       return number_text(r.chance(0.1) ? r.uniform(-89.0, 89.0) : r.uniform(-5.0, 5.0));
     };
     g["beam.centrifugal_stiffening"] = flag();
+    // [blade]: the uniform [beam] (a table refuses the beam keys drawn above), and no damping
+    // (it lowers an FD mesh's RK4 bound (D87a), which the time.step draws below do not know).
+    // Tables and damping have their own tests (blade_properties_config_test.cpp,
+    // section_properties_test.cpp, cli_errors_test.cpp).
+    g["blade.properties"] = [](Random&, const Values&, const Shape&) { return quoted(""); };
+    g["blade.damping_ratio"] = [](Random&, const Values&, const Shape&) {
+      return std::string("0.0");
+    };
     g["hub.radius"] = [](Random& r, const Values&, const Shape&) {
       return number_text(r.chance(0.1) ? 0.0 : r.uniform(0.01, 0.2));
     };
