@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Fuzzes each parser of user input with libFuzzer, AddressSanitizer and
 # UndefinedBehaviorSanitizer for [seconds] each (default 60): the configuration parser and
-# validator (fuzz/config_fuzzer.cpp), the polar CSV reader (fuzz/polar_csv_fuzzer.cpp) and the
-# sweep specification parser with the expansion of small sweeps (fuzz/sweep_spec_fuzzer.cpp)
-# and the prescribed hub's speed table reader (fuzz/speed_table_fuzzer.cpp).
+# validator (fuzz/config_fuzzer.cpp), the polar CSV reader (fuzz/polar_csv_fuzzer.cpp), the
+# sweep specification parser with the expansion of small sweeps (fuzz/sweep_spec_fuzzer.cpp),
+# the prescribed hub's speed table reader (fuzz/speed_table_fuzzer.cpp) and the blade property
+# table's reader (fuzz/section_properties_csv_fuzzer.cpp).
 # Usage: scripts/fuzz.sh [seconds]      BUILD_DIR (default build-fuzz), FUZZ_JOBS (default 1)
 # A finding (a crash, an exception other than rotorbeam::InputError, a sanitizer report, a
 # hang, a leak) stops the run with a non-zero status and leaves the input in
@@ -23,7 +24,7 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DROTORBEAM_FUZZ=ON -DROTORBEAM_BUILD_TESTS=OFF -DROTORBEAM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build_dir" --target config_fuzzer polar_csv_fuzzer sweep_spec_fuzzer \
-  speed_table_fuzzer -j"$(nproc)"
+  speed_table_fuzzer section_properties_csv_fuzzer -j"$(nproc)"
 
 # The seed corpora (fuzz/corpus*/) stay as committed; what the fuzzer learns goes to a working
 # corpus in the build folder, kept between runs.
@@ -47,3 +48,5 @@ fuzz config_fuzzer "$root/fuzz/config.dict" "$root/fuzz/corpus"
 fuzz polar_csv_fuzzer "$root/fuzz/polar_csv.dict" "$root/fuzz/corpus_polar"
 fuzz sweep_spec_fuzzer "$root/fuzz/sweep_spec.dict" "$root/fuzz/corpus_sweep"
 fuzz speed_table_fuzzer "$root/fuzz/speed_table.dict" "$root/fuzz/corpus_speed"
+fuzz section_properties_csv_fuzzer "$root/fuzz/section_properties_csv.dict" \
+  "$root/fuzz/corpus_section"

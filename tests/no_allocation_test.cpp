@@ -234,6 +234,8 @@ struct Case {
   /// polar per station (the one-station code) when `station_polars`.
   bool sections = false;
   bool station_polars = false;
+  /// A tapered table of properties with 2 % structural damping (docs/model.md (D81)–(D89)).
+  bool table = false;
 };
 
 void PrintTo(const Case& c, std::ostream* out) {
@@ -245,12 +247,21 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
                                                                        : "AssumedModesN") +
          std::to_string(info.param.size) + (info.param.stiffening ? "Stiffened" : "") +
          (info.param.inflow ? std::string("BladeElement") + to_string(*info.param.inflow) : "") +
-         (info.param.sections ? "Sections" : "") + (info.param.station_polars ? "Polars" : "");
+         (info.param.sections ? "Sections" : "") + (info.param.station_polars ? "Polars" : "") +
+         (info.param.table ? "TaperedDamped" : "");
 }
 
 std::unique_ptr<HubBeamSystem> make_system(const Case& c) {
   Parameters parameters = testing::paper_parameters();  // α = 5°, air on (paper Table 1)
   parameters.centrifugal_stiffening = c.stiffening;
+  if (c.table) {
+    auto table = std::make_shared<SectionProperties>(SectionProperties::uniform(
+        parameters.mass_per_length(), parameters.bending_stiffness(), parameters.chord));
+    table->mass_per_length.back() *= 0.5;
+    table->flatwise_stiffness.back() *= 0.4;
+    parameters.sections = table;
+    parameters.damping_ratio = 0.02;
+  }
   DiscretizationOptions options = testing::paper_discretization();
   options.method = c.method;
   if (c.method == DiscretizationMethod::finite_difference) {
@@ -492,7 +503,9 @@ INSTANTIATE_TEST_SUITE_P(
         Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::none, true},
         Case{DiscretizationMethod::finite_difference, 21, false, InflowKind::uniform, true},
         Case{DiscretizationMethod::finite_difference, 21, true, InflowKind::bem, true},
-        Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem, true, true}),
+        Case{DiscretizationMethod::assumed_modes, 1, true, InflowKind::bem, true, true},
+        Case{DiscretizationMethod::finite_difference, 21, true, std::nullopt, false, false, true},
+        Case{DiscretizationMethod::assumed_modes, 2, true, std::nullopt, false, false, true}),
     case_name);
 
 // --- Positive controls: the checks above would see an allocation if there were one. ------

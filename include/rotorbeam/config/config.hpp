@@ -53,6 +53,10 @@ struct RunConfig {
   DiscretizationOptions discretization;
   PolarOptions polar;    ///< the blade element's polar (aerodynamics.polar …)
   HubMotionOptions hub;  ///< [hub] motion and its prescribed speed
+  /// [blade] properties: the CSV of the blade's properties along the span as given (relative
+  /// to the configuration file); "" = the uniform [beam] keys. Validation reads it into
+  /// parameters.sections (docs/configuration.md, [blade]).
+  std::string blade_properties;
   InitialConditions initial;
   ControlOptions control;
   TimeOptions time;
