@@ -383,179 +383,179 @@ void validate_hub_motion(RunConfig& config) {
                      format_number(start_speed) + " rad/s; remove initial.angular_velocity");
   }
   config.initial.angular_velocity = start_speed;
-  // [blade] properties (docs/configuration.md): the table replaces the uniform beam's density,
-  // area, area moment, Young's modulus and chord and the rotor's twist, so those keys must keep
-  // their defaults (as `rotorbeam init` writes them). Its chord, twist and polars reach the blade
-  // element as sections along the span; the paper's flat plate takes one chord and refuses them.
-  void configure_blade_table(RunConfig & config) {
-    if (config.blade_properties.empty()) return;
-    const std::string key =
-        "blade.properties = \"" + printable(config.blade_properties, 200) + "\"";
-    const Parameters defaults;
-    const std::pair<const char*, bool> replaced[] = {
-        {"beam.density", config.parameters.density != defaults.density},
-        {"beam.area", config.parameters.area != defaults.area},
-        {"beam.area_moment", config.parameters.area_moment != defaults.area_moment},
-        {"beam.youngs_modulus", config.parameters.youngs_modulus != defaults.youngs_modulus},
-        {"beam.chord", config.parameters.chord != defaults.chord},
-        {"rotor.twist_deg", config.discretization.blade_element.twist != 0.0}};
-    for (const auto& [name, given] : replaced) {
-      if (given) {
-        throw InputError(key + ": the table gives the blade's mass, stiffness, chord and twist; " +
-                         name + " must not be set as well (remove it, or blade.properties)");
-      }
+}
+
+// [blade] properties (docs/configuration.md): the table replaces the uniform beam's density,
+// area, area moment, Young's modulus and chord and the rotor's twist, so those keys must keep
+// their defaults (as `rotorbeam init` writes them). Its chord, twist and polars reach the blade
+// element as sections along the span; the paper's flat plate takes one chord and refuses them.
+void configure_blade_table(RunConfig& config) {
+  if (config.blade_properties.empty()) return;
+  const std::string key = "blade.properties = \"" + printable(config.blade_properties, 200) + "\"";
+  const Parameters defaults;
+  const std::pair<const char*, bool> replaced[] = {
+      {"beam.density", config.parameters.density != defaults.density},
+      {"beam.area", config.parameters.area != defaults.area},
+      {"beam.area_moment", config.parameters.area_moment != defaults.area_moment},
+      {"beam.youngs_modulus", config.parameters.youngs_modulus != defaults.youngs_modulus},
+      {"beam.chord", config.parameters.chord != defaults.chord},
+      {"rotor.twist_deg", config.discretization.blade_element.twist != 0.0}};
+  for (const auto& [name, given] : replaced) {
+    if (given) {
+      throw InputError(key + ": the table gives the blade's mass, stiffness, chord and twist; " +
+                       name + " must not be set as well (remove it, or blade.properties)");
     }
-    std::filesystem::path path(config.blade_properties);
-    if (path.is_relative() && !config.polar.base.empty()) path = config.polar.base / path;
-    SectionProperties table = read_section_properties_csv(path);
-    const std::string name = path.string();
-    // A constant chord and a twist linear from 0 at the root, without polars per station, are
-    // the uniform blade element's own (beam.chord, rotor.twist_deg): bit-for-bit today's loads.
-    // Anything else goes to the air loads as sections along the span (D105)–(D107).
-    bool constant_chord = true;
+  }
+  std::filesystem::path path(config.blade_properties);
+  if (path.is_relative() && !config.polar.base.empty()) path = config.polar.base / path;
+  SectionProperties table = read_section_properties_csv(path);
+  const std::string name = path.string();
+  // A constant chord and a twist linear from 0 at the root, without polars per station, are
+  // the uniform blade element's own (beam.chord, rotor.twist_deg): bit-for-bit today's loads.
+  // Anything else goes to the air loads as sections along the span (D105)–(D107).
+  bool constant_chord = true;
+  for (std::size_t i = 1; i < table.size(); ++i) constant_chord &= table.chord[i] == table.chord[0];
+  const double tip_twist = table.twist.back();
+  bool linear_twist = true;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const double linear = tip_twist * table.span_fraction[i];
+    linear_twist &= std::abs(table.twist[i] - linear) <= 1e-12 * (1.0 + std::abs(tip_twist));
+  }
+  bool station_polars = false;
+  for (const std::string& file : table.polar_file) station_polars |= !file.empty();
+  if (constant_chord && linear_twist && !station_polars) {
+    config.parameters.chord = table.chord[0];
+    config.discretization.blade_element.twist = tip_twist;
+  } else {
+    SpanwiseSections& sections = config.discretization.blade_element.sections;
+    sections.span_fraction = table.span_fraction;
+    sections.chord = table.chord;
+    sections.twist = table.twist;
+    // The reader has made each station's polar_file relative to the table's folder.
+    for (const std::string& file : table.polar_file)
+      sections.polars.push_back(
+          std::make_shared<TablePolar>(read_polar_csv(file, OutOfRangePolicy::error)));
+    validate(sections, name);
+    // The mean chord stands for the blade where one number is asked for (the flat plate
+    // refuses sections; summaries, the rotor's solidity).
+    double area = 0.0;  // ∫c dξ [m]
     for (std::size_t i = 1; i < table.size(); ++i)
-      constant_chord &= table.chord[i] == table.chord[0];
-    const double tip_twist = table.twist.back();
-    bool linear_twist = true;
-    for (std::size_t i = 0; i < table.size(); ++i) {
-      const double linear = tip_twist * table.span_fraction[i];
-      linear_twist &= std::abs(table.twist[i] - linear) <= 1e-12 * (1.0 + std::abs(tip_twist));
-    }
-    bool station_polars = false;
-    for (const std::string& file : table.polar_file) station_polars |= !file.empty();
-    if (constant_chord && linear_twist && !station_polars) {
-      config.parameters.chord = table.chord[0];
-      config.discretization.blade_element.twist = tip_twist;
-    } else {
-      SpanwiseSections& sections = config.discretization.blade_element.sections;
-      sections.span_fraction = table.span_fraction;
-      sections.chord = table.chord;
-      sections.twist = table.twist;
-      // The reader has made each station's polar_file relative to the table's folder.
-      for (const std::string& file : table.polar_file)
-        sections.polars.push_back(
-            std::make_shared<TablePolar>(read_polar_csv(file, OutOfRangePolicy::error)));
-      validate(sections, name);
-      // The mean chord stands for the blade where one number is asked for (the flat plate
-      // refuses sections; summaries, the rotor's solidity).
-      double area = 0.0;  // ∫c dξ [m]
-      for (std::size_t i = 1; i < table.size(); ++i)
-        area += 0.5 * (table.chord[i] + table.chord[i - 1]) *
-                (table.span_fraction[i] - table.span_fraction[i - 1]);
-      config.parameters.chord = area;
-    }
-
-    config.parameters.sections = std::make_shared<const SectionProperties>(std::move(table));
+      area += 0.5 * (table.chord[i] + table.chord[i - 1]) *
+              (table.span_fraction[i] - table.span_fraction[i - 1]);
+    config.parameters.chord = area;
   }
 
-  void validate(Draft & draft) {
-    RunConfig& config = draft.config;
-    configure_blade_table(config);
-    config.parameters.validate();
-    validate_derived(config.parameters);
-    parse_choices(draft, {"aerodynamics.model", "aerodynamics.inflow", "aerodynamics.polar",
-                          "discretization.method"});
-    config.discretization.validate();
-    if (config.parameters.sections && config.discretization.blade_element.twist != 0.0 &&
-        config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
-      throw InputError("blade.properties = \"" + printable(config.blade_properties, 200) +
-                       "\": its twist needs aerodynamics.model = \"blade-element\" (the flat plate "
-                       "has one pitch, α)");
-    }
-    if (!config.discretization.blade_element.sections.empty() &&
-        config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
-      throw InputError("blade.properties = \"" + printable(config.blade_properties, 200) +
-                       "\": its chord, twist or polars vary along the span, which needs "
-                       "aerodynamics.model = \"blade-element\" (the flat plate has one chord and "
-                       "one pitch)");
-    }
-    if (config.discretization.aerodynamics == AerodynamicsKind::blade_element) {
-      config.discretization.polar = make_configured_polar(config.polar);
-      // The blade element's own checks (blades, twist, air with inflow), now rather than later.
-      make_aerodynamic_model(config.discretization.aerodynamics, config.parameters,
-                             config.discretization.blade_element, config.discretization.polar);
-    }
-    // The FD bound holds for assumed modes too, where `nodes` counts the output stations.
-    if (config.discretization.nodes > FiniteDifferenceBeam::kMaxNodes) {
-      throw InputError("discretization.nodes = " + std::to_string(config.discretization.nodes) +
-                       ": must be at most " + std::to_string(FiniteDifferenceBeam::kMaxNodes));
-    }
-    parse_choices(draft, {"time.integrator", "hub.motion"});
-    config.time.validate();  // also end / step ≤ TimeOptions::kMaxSteps and output_interval ≤ end
-    const TimeOptions& time = config.time;
-    parse_choices(draft, {"control.mode", "control.inputs", "control.beam_weighting", "control.sdc",
-                          "control.riccati", "control.model.method"});
-    if (!draft.choices.empty()) {
-      throw std::logic_error("parse_run_config: the choice " + draft.choices.begin()->first +
-                             " is never parsed");
-    }
-    config.control.validate();
-    if (time.error_controlled() && config.control.mode != ControlMode::open_loop &&
-        config.control.rate_hz == 0.0) {
-      throw InputError(std::string("control.rate_hz = 0: time.integrator = \"") +
-                       to_string(time.integrator) +
-                       "\" in closed loop needs a sampled controller, held between samples; give "
-                       "control.rate_hz > 0 [Hz] (or use time.integrator = \"rk4\")");
-    }
-    const InitialConditions& initial = config.initial;
-    validate_hub_motion(config);
-    require_finite("initial.height", initial.height, "m");
-    require_finite("initial.climb_rate", initial.climb_rate, "m/s");
-    require_finite("initial.angle_deg", initial.angle / kDegree, "deg");
-    require_finite("initial.angular_velocity", initial.angular_velocity, "rad/s");
-    config.control.validate_reference(initial.angular_velocity);
-    const double length = config.parameters.length;
-    if (initial.tip_deflection) {
-      require_finite("initial.tip_deflection", *initial.tip_deflection, "m");
-      if (std::abs(*initial.tip_deflection) >= length) {
-        throw InputError(
-            "initial.tip_deflection = " + format_number(*initial.tip_deflection) +
-            " m: must be smaller in magnitude than beam.length = " + format_number(length) + " m");
-      }
-    }
-    require_at_least("limits.tip_deflection", config.deflection_limit, 0.0, true,
-                     "must be positive [m] (or 0 for the beam length)");
-    const double limit = config.deflection_limit > 0.0 ? config.deflection_limit : length;
-    const double initial_tip = initial_tip_deflection(initial, config.parameters.angle_of_attack);
-    if (std::abs(initial_tip) >= limit) {
+  config.parameters.sections = std::make_shared<const SectionProperties>(std::move(table));
+}
+
+void validate(Draft& draft) {
+  RunConfig& config = draft.config;
+  configure_blade_table(config);
+  config.parameters.validate();
+  validate_derived(config.parameters);
+  parse_choices(draft, {"aerodynamics.model", "aerodynamics.inflow", "aerodynamics.polar",
+                        "discretization.method"});
+  config.discretization.validate();
+  if (config.parameters.sections && config.discretization.blade_element.twist != 0.0 &&
+      config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    throw InputError("blade.properties = \"" + printable(config.blade_properties, 200) +
+                     "\": its twist needs aerodynamics.model = \"blade-element\" (the flat plate "
+                     "has one pitch, α)");
+  }
+  if (!config.discretization.blade_element.sections.empty() &&
+      config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    throw InputError("blade.properties = \"" + printable(config.blade_properties, 200) +
+                     "\": its chord, twist or polars vary along the span, which needs "
+                     "aerodynamics.model = \"blade-element\" (the flat plate has one chord and "
+                     "one pitch)");
+  }
+  if (config.discretization.aerodynamics == AerodynamicsKind::blade_element) {
+    config.discretization.polar = make_configured_polar(config.polar);
+    // The blade element's own checks (blades, twist, air with inflow), now rather than later.
+    make_aerodynamic_model(config.discretization.aerodynamics, config.parameters,
+                           config.discretization.blade_element, config.discretization.polar);
+  }
+  // The FD bound holds for assumed modes too, where `nodes` counts the output stations.
+  if (config.discretization.nodes > FiniteDifferenceBeam::kMaxNodes) {
+    throw InputError("discretization.nodes = " + std::to_string(config.discretization.nodes) +
+                     ": must be at most " + std::to_string(FiniteDifferenceBeam::kMaxNodes));
+  }
+  parse_choices(draft, {"time.integrator", "hub.motion"});
+  config.time.validate();  // also end / step ≤ TimeOptions::kMaxSteps and output_interval ≤ end
+  const TimeOptions& time = config.time;
+  parse_choices(draft, {"control.mode", "control.inputs", "control.beam_weighting", "control.sdc",
+                        "control.riccati", "control.model.method"});
+  if (!draft.choices.empty()) {
+    throw std::logic_error("parse_run_config: the choice " + draft.choices.begin()->first +
+                           " is never parsed");
+  }
+  config.control.validate();
+  if (time.error_controlled() && config.control.mode != ControlMode::open_loop &&
+      config.control.rate_hz == 0.0) {
+    throw InputError(std::string("control.rate_hz = 0: time.integrator = \"") +
+                     to_string(time.integrator) +
+                     "\" in closed loop needs a sampled controller, held between samples; give "
+                     "control.rate_hz > 0 [Hz] (or use time.integrator = \"rk4\")");
+  }
+  const InitialConditions& initial = config.initial;
+  validate_hub_motion(config);
+  require_finite("initial.height", initial.height, "m");
+  require_finite("initial.climb_rate", initial.climb_rate, "m/s");
+  require_finite("initial.angle_deg", initial.angle / kDegree, "deg");
+  require_finite("initial.angular_velocity", initial.angular_velocity, "rad/s");
+  config.control.validate_reference(initial.angular_velocity);
+  const double length = config.parameters.length;
+  if (initial.tip_deflection) {
+    require_finite("initial.tip_deflection", *initial.tip_deflection, "m");
+    if (std::abs(*initial.tip_deflection) >= length) {
       throw InputError(
-          "limits.tip_deflection = " + format_number(limit) +
-          " m: the initial tip deflection |v(L, 0)| = " + format_number(std::abs(initial_tip)) +
-          " m is already past it (initial.tip_deflection" +
-          (initial.tip_deflection ? std::string()
-                                  : std::string(", default ") + kDefaultTipDeflectionFormula) +
-          "); use a larger limit");
+          "initial.tip_deflection = " + format_number(*initial.tip_deflection) +
+          " m: must be smaller in magnitude than beam.length = " + format_number(length) + " m");
     }
-    const double alpha_deg = config.parameters.angle_of_attack / kDegree;
-    if (std::abs(alpha_deg) > 5.0 + 1e-12 &&
-        config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
-      config.warnings.push_back("beam.alpha_deg = " + format_number(alpha_deg) +
-                                ": the flat-plate aerodynamics (C_L = 2πα) are meant for |α| ≤ 5°");
-    }
-    const int blades = config.discretization.blade_element.num_blades;
-    if (blades != 1 && config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
-      // The flat plate is the paper's single blade (docs/model.md (D74) with N_b = 1).
-      config.warnings.push_back("rotor.blades = " + std::to_string(blades) +
-                                " is ignored: the flat-plate aerodynamics model one blade; "
-                                "aerodynamics.model = \"blade-element\" has N_b blades");
-    }
-    if (config.control.mode == ControlMode::finite_horizon && config.control.final_time > 0.0 &&
-        config.control.final_time > time.end) {
-      config.warnings.push_back("control.final_time = " + format_number(config.control.final_time) +
-                                " s is past time.end = " + format_number(time.end) +
-                                " s: the run ends before the manoeuvre does");
-    }
-    if (config.control.mode == ControlMode::sdre ||
-        config.control.mode == ControlMode::finite_horizon) {
-      for (double t : config.control.export_riccati_at) {
-        if (t > time.end) {
-          config.warnings.push_back("control.export_riccati_at: " + format_number(t) +
-                                    " s is past time.end = " + format_number(time.end) +
-                                    " s and will not be written");
-        }
+  }
+  require_at_least("limits.tip_deflection", config.deflection_limit, 0.0, true,
+                   "must be positive [m] (or 0 for the beam length)");
+  const double limit = config.deflection_limit > 0.0 ? config.deflection_limit : length;
+  const double initial_tip = initial_tip_deflection(initial, config.parameters.angle_of_attack);
+  if (std::abs(initial_tip) >= limit) {
+    throw InputError(
+        "limits.tip_deflection = " + format_number(limit) +
+        " m: the initial tip deflection |v(L, 0)| = " + format_number(std::abs(initial_tip)) +
+        " m is already past it (initial.tip_deflection" +
+        (initial.tip_deflection ? std::string()
+                                : std::string(", default ") + kDefaultTipDeflectionFormula) +
+        "); use a larger limit");
+  }
+  const double alpha_deg = config.parameters.angle_of_attack / kDegree;
+  if (std::abs(alpha_deg) > 5.0 + 1e-12 &&
+      config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    config.warnings.push_back("beam.alpha_deg = " + format_number(alpha_deg) +
+                              ": the flat-plate aerodynamics (C_L = 2πα) are meant for |α| ≤ 5°");
+  }
+  const int blades = config.discretization.blade_element.num_blades;
+  if (blades != 1 && config.discretization.aerodynamics == AerodynamicsKind::flat_plate) {
+    // The flat plate is the paper's single blade (docs/model.md (D74) with N_b = 1).
+    config.warnings.push_back("rotor.blades = " + std::to_string(blades) +
+                              " is ignored: the flat-plate aerodynamics model one blade; "
+                              "aerodynamics.model = \"blade-element\" has N_b blades");
+  }
+  if (config.control.mode == ControlMode::finite_horizon && config.control.final_time > 0.0 &&
+      config.control.final_time > time.end) {
+    config.warnings.push_back("control.final_time = " + format_number(config.control.final_time) +
+                              " s is past time.end = " + format_number(time.end) +
+                              " s: the run ends before the manoeuvre does");
+  }
+  if (config.control.mode == ControlMode::sdre ||
+      config.control.mode == ControlMode::finite_horizon) {
+    for (double t : config.control.export_riccati_at) {
+      if (t > time.end) {
+        config.warnings.push_back("control.export_riccati_at: " + format_number(t) +
+                                  " s is past time.end = " + format_number(time.end) +
+                                  " s and will not be written");
       }
     }
   }
+}
 
 }  // namespace
 
