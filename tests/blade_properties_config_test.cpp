@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,6 +14,9 @@
 #include "rotorbeam/config/config.hpp"
 #include "rotorbeam/errors.hpp"
 #include "rotorbeam/io/section_properties_csv.hpp"
+#include "rotorbeam/model/discretization.hpp"
+#include "rotorbeam/study/run.hpp"
+#include "test_support.hpp"
 
 namespace rotorbeam {
 namespace {
@@ -205,6 +211,60 @@ TEST(BladeExample, TaperedStripParses) {
   ASSERT_TRUE(config.parameters.sections);
   EXPECT_EQ(config.parameters.sections->size(), 11u);
   EXPECT_TRUE(config.warnings.empty());
+}
+
+// A table that describes the uniform blade is the uniform blade: a closed loop (the SDRE on the
+// new configuration's model: stiffening, blade elements with BEMT) follows the same trajectory
+// to round-off, with either discretization. The direct Riccati solve makes the gain a function
+// of the matrices alone; Newton's warm starts accept any start within the 1e-12 residual
+// tolerance, so a round-off difference in A can flip that choice (measured: 1e-7 apart then).
+// 200 steps of a fast closed loop grow the round-off to about 2e-12 (measured), hence 1e-11 on
+// the states (the torque, a gain times a small tracking error, loses more digits).
+TEST_F(BladeKeys, UniformTableRunsTheUniformBladesClosedLoop) {
+  const Parameters p;  // the uniform keys' defaults
+  char rows[256];
+  std::snprintf(rows, sizeof rows,
+                "0, %.17g, %.17g, %.17g, %.17g, 0\n1, %.17g, %.17g, %.17g, %.17g, 0\n",
+                p.mass_per_length(), p.bending_stiffness(), 10 * p.bending_stiffness(), p.chord,
+                p.mass_per_length(), p.bending_stiffness(), 10 * p.bending_stiffness(), p.chord);
+  write("uniform.csv", std::string(kHeader) + rows);
+  for (const char* method : {"finite-difference", "assumed-modes"}) {
+    SCOPED_TRACE(method);
+    const std::string common =
+        std::string("[control]\nmode = \"sdre\"\nomega_ref = 80.0\nriccati = \"direct\"\n") +
+        "[time]\nend = 0.02\nstep = 1e-4\n[discretization]\nmethod = \"" + method +
+        "\"\nmodes = 2\n";
+    const RunConfig keys = load_run_config(write("keys.toml", common));
+    const RunConfig table =
+        load_run_config(write("table.toml", common + "[blade]\nproperties = \"uniform.csv\"\n"));
+    ASSERT_TRUE(table.parameters.sections);
+    testing::HubTrace trace_keys, trace_table;
+    const auto run = [](const RunConfig& config, testing::HubTrace& trace) {
+      const auto plant = make_discretization(config.parameters, config.discretization);
+      const auto controller = make_controller(config, *plant, {});
+      const RunOutcome outcome = run_case(config, *plant, *controller, trace);
+      EXPECT_TRUE(outcome.simulation.ok()) << outcome.simulation.message;
+      std::vector<double> end;
+      for (const char* name : {"h", "hdot", "theta", "thetadot", "tip_deflection", "tip_velocity"})
+        end.push_back(outcome.summary["final_state"][name].get<double>());
+      return end;
+    };
+    const std::vector<double> end_keys = run(keys, trace_keys), end_table = run(table, trace_table);
+    ASSERT_EQ(trace_keys.time.size(), trace_table.time.size());
+    ASSERT_GT(trace_keys.speed.back(), 1.0);  // the controller has spun the hub up
+    for (std::size_t i = 0; i < trace_keys.time.size(); ++i) {
+      EXPECT_NEAR(trace_table.speed[i], trace_keys.speed[i],
+                  1e-11 * std::max(1.0, std::abs(trace_keys.speed[i])));
+      EXPECT_NEAR(trace_table.climb_rate[i], trace_keys.climb_rate[i], 1e-11);
+    }
+    ASSERT_EQ(end_keys.size(), end_table.size());
+    double norm = 0.0, difference = 0.0;
+    for (std::size_t i = 0; i < end_keys.size(); ++i) {
+      norm = std::max(norm, std::abs(end_keys[i]));
+      difference = std::max(difference, std::abs(end_table[i] - end_keys[i]));
+    }
+    EXPECT_LE(difference, 1e-11 * norm);
+  }
 }
 
 }  // namespace
