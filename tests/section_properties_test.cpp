@@ -120,8 +120,15 @@ TEST(SectionProperties, UniformTableReproducesTheUniformKeys) {
       const int size = fd ? 21 : 4;
       const auto a = beam(keys, fd, size), b = beam(table, fd, size);
       const Eigen::VectorXd wa = a->natural_frequencies(), wb = b->natural_frequencies();
+      // The FD operator M⁻¹K is not symmetric and its condition grows as N⁴ (about 1e5 here):
+      // one ulp of difference in K's entries (the table's EI(x) against the key's EI) moves
+      // its lowest eigenvalue by up to κ·ε ≈ 1e-11, by how much depends on the compiler's
+      // flags (0 in Release, 2.8e-12 under the sanitizers' -O1). The symmetric AM problem is
+      // well conditioned.
+      const double frequency_tolerance = fd ? 1e-10 : 1e-12;
       for (Eigen::Index i = 0; i < wa.size(); ++i)
-        EXPECT_NEAR(wb[i], wa[i], 1e-12 * wa[i]) << (fd ? "FD" : "AM") << " mode " << i + 1;
+        EXPECT_NEAR(wb[i], wa[i], frequency_tolerance * wa[i])
+            << (fd ? "FD" : "AM") << " mode " << i + 1;
       Eigen::VectorXd xa = testing::excited_state(*a), xb = testing::excited_state(*b);
       ASSERT_LT((xa - xb).norm(), 1e-12 * xa.norm());
       RungeKutta4 rk_a(*a), rk_b(*b);
@@ -228,7 +235,9 @@ TEST(StructuralDamping, FirstModeHasTheGivenDampingRatio) {
     Eigen::Index first = 0;
     (lambda.array().abs() - omega1).abs().minCoeff(&first);
     EXPECT_NEAR(-lambda[first].real() / std::abs(lambda[first]), 0.03, 1e-10);
-    EXPECT_NEAR(system->damping_factor(), 2.0 * 0.03 / omega1, 1e-12 * system->damping_factor());
+    // ω₁₀ of the damping factor and natural_frequencies() come from two eigenvalue solves of
+    // the non-symmetric FD operator: equal to its conditioning (see above), not to the ulp.
+    EXPECT_NEAR(system->damping_factor(), 2.0 * 0.03 / omega1, 1e-10 * system->damping_factor());
   }
 }
 
